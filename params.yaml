@@ -1,0 +1,81 @@
+# Every knob of the replication, named as in the thesis. Validated by selfconf/config.py
+# (unknown keys and out-of-range values stop the pipeline with a message naming the key).
+# Values marked "ours" are modelling choices the thesis leaves open: see Deviations in thesis_tables.md.
+
+figures_dir: figures
+metrics_dir: metrics
+data_dir: data
+
+ch2:                       # Figs 2.9-2.11, Eqs (2.22)-(2.30)
+  cubic:   {q_i_deg: 0.0, q_f_deg: 30.0, t_f: 1.0}
+  quintic: {q_i_deg: 0.0, q_f_deg: 30.0, t_f: 1.0}
+  tvp:     {q_i_deg: 0.0, q_f_deg: 60.0, qd_c_deg: 66.0, t_f: 1.0}
+  n_samples: 1001
+
+ch5:
+  smc:                     # Fig 5.1, Eqs (5.2)-(5.6); x0, eta and t_end are ours
+    c1_values: [1.0, 10.0]
+    K: 1.0
+    x0: [1.0, 0.0]
+    eta_amplitude: 0.0
+    eta_frequency_hz: 0.0
+    dt: 1.0e-4
+    t_end: 10.0
+
+  vga:                     # Case study 1, Sec 5.5.1, Tables 5.1-5.2
+    robot:
+      a: [1.0, 1.0]
+      l: [0.5, 0.5]
+      m_l: [50.0, 50.0]
+      I_l: [10.0, 10.0]
+      J_m: [0.01, 0.01]    # ours (Siciliano's value for the same arm)
+      F_v: [0.0, 0.0]
+      F_s: [0.0, 0.0]
+      k_r_nominal: 100.0
+      k_r_min: 1.0
+      k_r_start: 50.0
+      k_r_period: 10.0     # ours
+      gravity: 9.81        # ours: vertical plane
+    control:
+      dec: {K: [100.0, 100.0], K_P: [100.0, 100.0], K_D: [10.0, 10.0]}
+      cen: {K: [100.0, 100.0], K_P: [100.0, 100.0], K_D: [10.0, 10.0]}
+      dec_domain: acceleration
+      S_lambda: [1.0, 1.0]   # ours
+      mu: 0.01               # ours
+      friction_model_error: 0.0
+      switching: {P_up: 5.0, P_down: 5.0, T_dw: 2.0, sigma0: 2}
+    sim: {dt: 5.0e-4, t_end: 20.0, log_every: 4}
+    reference_rad: 10.0
+    q0: [0.0, 0.0]
+
+  comau:                   # Case study 2, Sec 5.5.2, Table 5.3, Appendix A
+    robot:
+      gamma: [0.2973, 10.066, 87.9151, 57.0347, 9.2148, 0.3163,
+              190.4790, 66.3430, 20.9745, 14.7050, 4.6565, 8.2911]
+      l: [0.65, 0.6576, 0.34]
+      J_m: [1.0e-3, 1.0e-3, 1.0e-4]   # ours
+      k_r: [100.0, 100.0, 50.0]       # ours
+      gravity: 9.81
+    control:
+      dec: {K: [1000.0, 500.0, 500.0], K_P: [2.5e4, 2.5e4, 2.5e4], K_D: [5.0e3, 5.0e3, 5.0e3]}
+      cen: {K: [2.0, 2.0, 2.0], K_P: [200.0, 200.0, 200.0], K_D: [100.0, 100.0, 100.0]}
+      dec_domain: torque
+      S_lambda: [1.0, 1.0, 1.0]       # ours
+      mu: 2.0e-3                      # ours
+      friction_model_error: 0.1       # ours: the replica n_hat under-estimates friction by 10%
+      switching: {P_up: 150.0, P_down: 0.08, T_dw: 2.0, sigma0: 1}
+      adrc: {omega_o_dec: 300.0, omega_o_cen: 300.0}   # ours
+    sim: {dt: 5.0e-5, t_end: 15.0, log_every: 20}
+    cruise_factor: 1.5                # ours
+    examples:
+      ex1: {q0_deg: [12.0, 0.0, 90.0], q_start_deg: [0.0, 0.0, 90.0], q_goal_deg: [90.0, 90.0, 0.0], t_inversion: 13.125}
+      ex2: {q0_deg: [12.0, 0.0, 90.0], q_start_deg: [0.0, 0.0, 90.0], q_goal_deg: [90.0, 90.0, 0.0], t_inversion: 7.5}
+    profiles:
+      qdd_max: [0.0475, 0.0845, 0.19, 0.601, 0.76, 1.35, 3.04, 5.41, 12.2, 48.7]
+    sensitivity:
+      J_m_scale: [0.5, 2.0]
+
+report:
+  reference: data/reference/thesis_values.yaml
+  claims: data/reference/claims.yaml
+  output: thesis_tables.md

@@ -1,0 +1,362 @@
+"""``params.yaml`` -> validated, typed, frozen config objects (pydantic).
+
+Only ``pipeline/`` reads ``params.yaml``; the library takes these objects. Every field names its
+source in the thesis (table or equation) or says that it is a modelling choice of ours (then it is
+listed in the Deviations section of ``thesis_tables.md``).
+
+A bad file stops with one :class:`ConfigError` that names every offending key path and what is
+allowed, before any stage writes output::
+
+    params.yaml: invalid parameters
+      - ch5.comau.control.dec.K_P.1: Input should be greater than 0 (got -1.0)
+      - ch5.vga.switching.T_dw: Input should be greater than 0 (got 0.0)
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+PosFloat = Annotated[float, Field(gt=0)]
+NonNegFloat = Annotated[float, Field(ge=0)]
+PosInt = Annotated[int, Field(gt=0)]
+
+
+class ConfigError(ValueError):
+    """A ``params.yaml`` that does not validate; the message names each bad key path."""
+
+
+class Strict(BaseModel):
+    """Base: unknown keys are errors, objects are immutable."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+# --------------------------------------------------------------------------------------------
+# Chapter 2: trajectories (Figs 2.9-2.11)
+# --------------------------------------------------------------------------------------------
+class CubicCfg(Strict):
+    """Cubic point-to-point, Eqs (2.22)-(2.23); Fig 2.9 uses 0 -> 30 deg in 1 s."""
+
+    q_i_deg: float = 0.0
+    q_f_deg: float = 30.0
+    qd_i_deg: float = 0.0
+    qd_f_deg: float = 0.0
+    t_f: PosFloat = 1.0
+
+
+class QuinticCfg(CubicCfg):
+    """Quintic point-to-point, Eqs (2.24)-(2.25); Fig 2.10."""
+
+    qdd_i_deg: float = 0.0
+    qdd_f_deg: float = 0.0
+
+
+class TVPCfg(Strict):
+    """Trapezoidal velocity profile, Eqs (2.26)-(2.29); Fig 2.11 uses 0 -> 60 deg, 66 deg/s, 1 s."""
+
+    q_i_deg: float = 0.0
+    q_f_deg: float = 60.0
+    qd_c_deg: PosFloat = 66.0
+    t_f: PosFloat = 1.0
+
+    @model_validator(mode="after")
+    def _cruise_bound(self) -> "TVPCfg":
+        span = abs(self.q_f_deg - self.q_i_deg)
+        lo, hi = span / self.t_f, 2.0 * span / self.t_f
+        if span > 0 and not (lo < self.qd_c_deg <= hi):
+            raise ValueError(
+                f"qd_c_deg={self.qd_c_deg} violates the cruise-velocity bound (2.27): "
+                f"{lo:g} < |qd_c| <= {hi:g} deg/s for this displacement and t_f"
+            )
+        return self
+
+
+class Ch2Cfg(Strict):
+    cubic: CubicCfg = CubicCfg()
+    quintic: QuinticCfg = QuinticCfg()
+    tvp: TVPCfg = TVPCfg()
+    n_samples: Annotated[int, Field(ge=2)] = 1001
+
+
+# --------------------------------------------------------------------------------------------
+# Chapter 5: sliding-mode example (Fig 5.1)
+# --------------------------------------------------------------------------------------------
+class SMCExampleCfg(Strict):
+    """Relay SMC on the perturbed double integrator, Eqs (5.2)-(5.6)."""
+
+    c1_values: list[PosFloat] = [1.0, 10.0]
+    K: PosFloat = 1.0
+    x0: tuple[float, float] = (1.0, 0.0)
+    eta_amplitude: NonNegFloat = 0.0
+    eta_frequency_hz: NonNegFloat = 0.0
+    dt: PosFloat = 1e-4
+    t_end: PosFloat = 10.0
+
+    @model_validator(mode="after")
+    def _relay_dominates(self) -> "SMCExampleCfg":
+        if self.eta_amplitude >= self.K:
+            raise ValueError(f"eta_amplitude={self.eta_amplitude} must be below the relay gain K={self.K} (5.6)")
+        return self
+
+
+# --------------------------------------------------------------------------------------------
+# Chapter 5: robots
+# --------------------------------------------------------------------------------------------
+class VGAArmCfg(Strict):
+    """2-DoF planar arm with Variable Gear Actuators: Table 5.1 ([26] Ch 7).
+
+    ``J_m`` (rotor inertia, reflected as k_r^2 J_m) is not in Table 5.1: 0.01 kg m^2 is the value of
+    the same example in Siciliano et al. The reduction ratio follows
+    k_r(t) = mid + amp sin(2 pi t / k_r_period + phase) between ``k_r_min`` and ``k_r_nominal``,
+    with k_r(0) = ``k_r_start`` and rising at t = 0 (Sec 5.5.1; period and direction are ours).
+    """
+
+    a: list[PosFloat] = [1.0, 1.0]
+    l: list[PosFloat] = [0.5, 0.5]
+    m_l: list[PosFloat] = [50.0, 50.0]
+    I_l: list[PosFloat] = [10.0, 10.0]
+    J_m: list[NonNegFloat] = [0.01, 0.01]
+    F_v: list[NonNegFloat] = [0.0, 0.0]
+    F_s: list[NonNegFloat] = [0.0, 0.0]
+    k_r_nominal: PosFloat = 100.0
+    k_r_min: PosFloat = 1.0
+    k_r_start: PosFloat = 50.0
+    k_r_period: PosFloat = 10.0
+    gravity: NonNegFloat = 9.81
+
+    @model_validator(mode="after")
+    def _check(self) -> "VGAArmCfg":
+        for name in ("a", "l", "m_l", "I_l", "J_m", "F_v", "F_s"):
+            if len(getattr(self, name)) != 2:
+                raise ValueError(f"{name} must have 2 entries (one per joint)")
+        if not (self.k_r_min <= self.k_r_start <= self.k_r_nominal):
+            raise ValueError("need k_r_min <= k_r_start <= k_r_nominal")
+        return self
+
+
+class ComauPlanarCfg(Strict):
+    """Comau Smart3-S2, vertical planar 3-DoF model of Appendix A (Table A.1).
+
+    ``gamma`` are gamma_1..gamma_12 of Table A.1 (gamma_7..12 = F_s1, F_v1, F_s2, F_v2, F_s3, F_v3).
+    ``J_m`` and ``k_r`` (rotor inertias and reduction ratios, reflected into the joint inertia as
+    k_r^2 J_m, Eqs 5.13-5.15) are not given by the thesis: plausible values of ours (Deviations).
+    """
+
+    gamma: list[float] = [0.2973, 10.066, 87.9151, 57.0347, 9.2148, 0.3163,
+                          190.4790, 66.3430, 20.9745, 14.7050, 4.6565, 8.2911]
+    l: list[PosFloat] = [0.65, 0.6576, 0.34]
+    J_m: list[NonNegFloat] = [1e-3, 1e-3, 1e-4]
+    k_r: list[PosFloat] = [100.0, 100.0, 50.0]
+    gravity: NonNegFloat = 9.81
+
+    @model_validator(mode="after")
+    def _check(self) -> "ComauPlanarCfg":
+        if len(self.gamma) != 12:
+            raise ValueError("gamma must list the 12 parameters of Table A.1")
+        if any(g <= 0 for g in self.gamma):
+            raise ValueError("every gamma of Table A.1 is positive")
+        for name in ("l", "J_m", "k_r"):
+            if len(getattr(self, name)) != 3:
+                raise ValueError(f"{name} must have 3 entries (one per joint)")
+        return self
+
+
+# --------------------------------------------------------------------------------------------
+# Chapter 5: the switched-structure controller
+# --------------------------------------------------------------------------------------------
+class StructureGains(Strict):
+    """Gains of one structure (Tables 5.2, 5.3): ISM gain K, PD gains K_P and K_D, per joint."""
+
+    K: list[PosFloat]
+    K_P: list[PosFloat]
+    K_D: list[PosFloat]
+
+    @model_validator(mode="after")
+    def _same_length(self) -> "StructureGains":
+        if not (len(self.K) == len(self.K_P) == len(self.K_D)):
+            raise ValueError("K, K_P and K_D must have one entry per joint")
+        return self
+
+
+class SwitchingCfg(Strict):
+    """Switching block (5.36)-(5.37). With two thresholds (Sec 5.5.2): decentralized -> centralized
+    when J_1 > ``P_up``; centralized -> decentralized when J_2 < ``P_down``. Case study 1 uses one
+    threshold P for both. ``sigma0`` is the initial structure (1 dec., 2 cen.)."""
+
+    P_up: PosFloat
+    P_down: PosFloat
+    T_dw: PosFloat = 2.0
+    sigma0: Literal[1, 2] = 1
+
+
+class ADRCCfg(Strict):
+    """Linear ESO-based ADRC (Sec 5.6, [60]): observer bandwidth per structure (rad/s); ESO gains
+    beta = (3 w, 3 w^2, w^3). Values are ours (the thesis gives none)."""
+
+    omega_o_dec: PosFloat = 300.0
+    omega_o_cen: PosFloat = 300.0
+
+
+class ControllerCfg(Strict):
+    """Switched ISM controller (Secs 5.3-5.4)."""
+
+    dec: StructureGains
+    cen: StructureGains
+    #: Domain of the decentralized discontinuous action u_11: "acceleration" as in (5.17)-(5.18), or
+    #: "torque" (the Comau adaptation of Sec 5.5.2, where J_1 is compared with P_tau in N m).
+    dec_domain: Literal["acceleration", "torque"] = "acceleration"
+    #: Sliding variable s = S x = lambda e + e_dot (5.39); lambda is ours.
+    S_lambda: list[PosFloat]
+    #: Time constant mu of the equivalent-control filter (5.49), seconds (ours).
+    mu: PosFloat
+    #: Relative error of the centralized model's friction replica: n_hat != n (5.26) (ours).
+    friction_model_error: Annotated[float, Field(ge=0, le=1)] = 0.0
+    switching: SwitchingCfg
+    adrc: ADRCCfg = ADRCCfg()
+
+    @model_validator(mode="after")
+    def _lengths(self) -> "ControllerCfg":
+        n = len(self.dec.K)
+        if len(self.cen.K) != n or len(self.S_lambda) != n:
+            raise ValueError("dec, cen and S_lambda must have the same number of joints")
+        return self
+
+
+class SimCfg(Strict):
+    dt: PosFloat
+    t_end: PosFloat
+    #: Keep every n-th sample in the stored logs (RMS values always use every step).
+    log_every: PosInt = 1
+
+    @model_validator(mode="after")
+    def _steps(self) -> "SimCfg":
+        if self.t_end < 10 * self.dt:
+            raise ValueError("t_end must span at least 10 time steps")
+        return self
+
+
+class VGACaseCfg(Strict):
+    """Case study 1 (Sec 5.5.1): constant reference of 10 rad from q(0) = 0, step 5e-4 s."""
+
+    robot: VGAArmCfg = VGAArmCfg()
+    control: ControllerCfg
+    sim: SimCfg
+    reference_rad: float = 10.0
+    q0: list[float] = [0.0, 0.0]
+
+
+class ComauExampleCfg(Strict):
+    """One pick-and-place example (Sec 5.5.2): TVP from ``q_start_deg`` to ``q_goal_deg`` until
+    ``t_inversion``, then back; robot starts at ``q0_deg``."""
+
+    q0_deg: list[float] = [12.0, 0.0, 90.0]
+    q_start_deg: list[float] = [0.0, 0.0, 90.0]
+    q_goal_deg: list[float] = [90.0, 90.0, 0.0]
+    t_inversion: PosFloat
+
+
+class ProfilesCfg(Strict):
+    """Table 5.5: ten out-and-back TVP references, one per q_ddot_max of the table (rad/s^2)."""
+
+    qdd_max: list[PosFloat] = [0.0475, 0.0845, 0.19, 0.601, 0.76, 1.35, 3.04, 5.41, 12.2, 48.7]
+
+
+class SensitivityCfg(Strict):
+    """Scales applied to the unknown rotor inertias J_m (Comau) to show how Table 5.4 moves."""
+
+    J_m_scale: list[PosFloat] = [0.5, 2.0]
+
+
+class ComauCaseCfg(Strict):
+    """Case study 2 (Sec 5.5.2): Comau Smart3-S2, step 5e-5 s, Table 5.3 gains."""
+
+    robot: ComauPlanarCfg = ComauPlanarCfg()
+    control: ControllerCfg
+    sim: SimCfg
+    #: TVP cruise velocity as a fraction of the (2.27) interval: qd_c = cruise_factor |dq| / t_f,
+    #: with 1 < cruise_factor <= 2 (ours: the thesis gives no cruise velocities).
+    cruise_factor: Annotated[float, Field(gt=1.0, le=2.0)] = 1.5
+    examples: dict[str, ComauExampleCfg]
+    profiles: ProfilesCfg = ProfilesCfg()
+    sensitivity: SensitivityCfg = SensitivityCfg()
+
+
+class Ch5Cfg(Strict):
+    smc: SMCExampleCfg = SMCExampleCfg()
+    vga: VGACaseCfg
+    comau: ComauCaseCfg
+
+    @model_validator(mode="after")
+    def _joints(self) -> "Ch5Cfg":
+        if len(self.vga.control.dec.K) != 2:
+            raise ValueError("vga.control gains need 2 joints")
+        if len(self.comau.control.dec.K) != 3:
+            raise ValueError("comau.control gains need 3 joints")
+        return self
+
+
+class ReportCfg(Strict):
+    """Where the report finds the thesis' own values and the claims to judge."""
+
+    reference: str = "data/reference/thesis_values.yaml"
+    claims: str = "data/reference/claims.yaml"
+    output: str = "thesis_tables.md"
+
+
+class Params(Strict):
+    """The whole ``params.yaml``."""
+
+    ch2: Ch2Cfg = Ch2Cfg()
+    ch5: Ch5Cfg
+    report: ReportCfg = ReportCfg()
+    #: Where stages write figures and metrics (one paths home for every stage).
+    figures_dir: str = "figures"
+    metrics_dir: str = "metrics"
+    data_dir: str = "data"
+
+
+def _format_errors(exc: ValidationError, source: str) -> str:
+    lines = [f"{source}: invalid parameters"]
+    for err in exc.errors():
+        loc = ".".join(str(p) for p in err["loc"]) or "(top level)"
+        msg = err["msg"]
+        if err["type"] == "extra_forbidden":
+            msg = "unknown key (check the spelling against params.yaml's documented keys)"
+        got = err.get("input")
+        got_s = "" if isinstance(got, dict) or err["type"] == "missing" else f" (got {got!r})"
+        lines.append(f"  - {loc}: {msg}{got_s}")
+    return "\n".join(lines)
+
+
+def parse_params(data: dict[str, Any], source: str = "params.yaml") -> Params:
+    """Validate a mapping; raise :class:`ConfigError` naming every bad key path."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{source}: the top level must be a mapping of sections")
+    try:
+        return Params.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(_format_errors(exc, source)) from None
+
+
+def load_params(path: str | Path = "params.yaml") -> Params:
+    """Read and validate ``params.yaml``."""
+    path = Path(path)
+    if not path.exists():
+        raise ConfigError(f"{path}: not found (run from the repository root)")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML ({exc})") from None
+    return parse_params(data or {}, source=str(path))
+
+
+def deg2rad(values):
+    """Degrees (as written in params.yaml) to radians."""
+    if isinstance(values, (list, tuple)):
+        return [v * math.pi / 180.0 for v in values]
+    return values * math.pi / 180.0
