@@ -41,7 +41,7 @@ ch5:
       cen: {K: [100.0, 100.0], K_P: [100.0, 100.0], K_D: [10.0, 10.0]}
       dec_domain: acceleration
       S_lambda: [1.0, 1.0]   # ours
-      mu: 0.01               # ours
+      mu: 0.05               # ours
       friction_model_error: 0.0
       switching: {P_up: 5.0, P_down: 5.0, T_dw: 2.0, sigma0: 2}
     sim: {dt: 5.0e-4, t_end: 20.0, log_every: 4}
@@ -56,13 +56,15 @@ ch5:
       J_m: [1.0e-3, 1.0e-3, 1.0e-4]   # ours
       k_r: [100.0, 100.0, 50.0]       # ours
       gravity: 9.81
+      gravity_on_gamma4: false        # (A.5) as printed: gamma_4 sin q1 without g (see Deviations)
+      zero_pose: upright              # ours: q = 0 upright, so g = -(A.5) (see Deviations)
     control:
       dec: {K: [1000.0, 500.0, 500.0], K_P: [2.5e4, 2.5e4, 2.5e4], K_D: [5.0e3, 5.0e3, 5.0e3]}
       cen: {K: [2.0, 2.0, 2.0], K_P: [200.0, 200.0, 200.0], K_D: [100.0, 100.0, 100.0]}
       dec_domain: torque
       S_lambda: [1.0, 1.0, 1.0]       # ours
-      mu: 2.0e-3                      # ours
-      friction_model_error: 0.1       # ours: the replica n_hat under-estimates friction by 10%
+      mu: 1.0e-2                      # ours
+      friction_model_error: 0.05      # ours: the replica n_hat under-estimates friction by 5%
       switching: {P_up: 150.0, P_down: 0.08, T_dw: 2.0, sigma0: 1}
       adrc: {omega_o_dec: 300.0, omega_o_cen: 300.0}   # ours
     sim: {dt: 5.0e-5, t_end: 15.0, log_every: 20}

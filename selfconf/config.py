@@ -153,6 +153,12 @@ class ComauPlanarCfg(Strict):
     J_m: list[NonNegFloat] = [1e-3, 1e-3, 1e-4]
     k_r: list[PosFloat] = [100.0, 100.0, 50.0]
     gravity: NonNegFloat = 9.81
+    #: (A.5) prints g_1 = gamma_4 sin q_1 + g (gamma_5 ... + gamma_6 ...): the gamma_4 term has no g.
+    #: False keeps (A.5) as printed; True multiplies it by ``gravity`` (dimensionally consistent).
+    gravity_on_gamma4: bool = False
+    #: Direction of q = 0. (A.5) as printed is the gravity torque of an arm hanging at q = 0; for an
+    #: upright zero pose (the default) the same terms change sign, g = -(A.5).
+    zero_pose: Literal["upright", "hanging"] = "upright"
 
     @model_validator(mode="after")
     def _check(self) -> "ComauPlanarCfg":
