@@ -20,7 +20,7 @@ ch5:
     eta_amplitude: 0.0
     eta_frequency_hz: 0.0
     dt: 1.0e-4
-    t_end: 10.0
+    t_end: 12.0              # c1 = 10 only slides once |c1^2 x1| < K (t ~ 10 s): keep 2 s of sliding
 
   vga:                     # Case study 1, Sec 5.5.1, Tables 5.1-5.2
     robot:
@@ -80,4 +80,5 @@ ch5:
 report:
   reference: data/reference/thesis_values.yaml
   claims: data/reference/claims.yaml
+  deviations: data/reference/deviations.yaml
   output: thesis_tables.md

@@ -1,8 +1,8 @@
 """DVC stage `report`: metrics + claims + thesis values -> ``thesis_tables.md``.
 
-Usage: ``python pipeline/report.py [--params params.yaml] [--deviations data/reference/deviations.yaml]``
+Usage: ``python pipeline/report.py [--params params.yaml]``
 Writes ``report.output`` of params.yaml; reads ``report.claims``, ``report.reference``,
-``metrics_dir`` and the deviations file.
+``report.deviations`` and ``metrics_dir``.
 """
 
 from __future__ import annotations
@@ -16,11 +16,9 @@ from selfconf.report import thesis_tables
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--params", default="params.yaml", help="parameters file (default: params.yaml)")
-    parser.add_argument("--deviations", default=thesis_tables.DEFAULT_DEVIATIONS,
-                        help=f"deviations file (default: {thesis_tables.DEFAULT_DEVIATIONS})")
     args = parser.parse_args(argv)
     params = load_params(args.params)
-    out = thesis_tables.write(params.report, params.metrics_dir, args.deviations)
+    out = thesis_tables.write(params.report, params.metrics_dir, params.report.deviations)
     print(f"wrote {out}")
     return 0
 

@@ -311,6 +311,7 @@ class ReportCfg(Strict):
 
     reference: str = "data/reference/thesis_values.yaml"
     claims: str = "data/reference/claims.yaml"
+    deviations: str = "data/reference/deviations.yaml"
     output: str = "thesis_tables.md"
 
 

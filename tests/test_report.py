@@ -210,10 +210,11 @@ def test_pipeline_main_writes_the_report(tmp_path, monkeypatch):
 
     params = yaml.safe_load((ROOT / "params.yaml").read_text())
     params["metrics_dir"] = str(tmp_path / "metrics")
-    params["report"] = {"reference": str(THESIS_VALUES), "claims": str(CLAIMS), "output": "out/thesis_tables.md"}
+    params["report"] = {"reference": str(THESIS_VALUES), "claims": str(CLAIMS),
+                        "deviations": "missing.yaml", "output": "out/thesis_tables.md"}
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(params))
     monkeypatch.chdir(tmp_path)
-    assert main(["--params", "params.yaml", "--deviations", "missing.yaml"]) == 0
+    assert main(["--params", "params.yaml"]) == 0
     text = (tmp_path / "out/thesis_tables.md").read_text()
     assert text.startswith("# Thesis tables")
 

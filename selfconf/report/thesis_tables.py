@@ -214,6 +214,27 @@ def tables_section(thesis_values: dict, metrics: Metrics) -> list[str]:
     return out
 
 
+def sensitivity_section(thesis_values: dict, metrics: Metrics) -> list[str]:
+    """How Example 1's joint-1 numbers of Table 5.4 move with the open Comau choices
+    (``ch5_sensitivity.json``), under a first row holding the thesis' own joint-1 values."""
+    out = ["## Sensitivity of Table 5.4 to the open Comau choices", ""]
+    try:
+        data = metrics.get("ch5_sensitivity")
+    except MissingMetrics:
+        return out + ["not yet run (`ch5_sensitivity.json` not produced yet)", ""]
+    t = thesis_values["table_5_4"]["rows"]
+    out += [f"Example {data['example'][2:]}, joint 1. In the thesis, Example 1 switches once, at the "
+            "inversion (Fig 5.9).", ""]
+    header = ["variant", "e_RMS sw", "e_RMS dec", "e_RMS cen", "tau_RMS sw", "tau_RMS dec", "tau_RMS cen",
+              "eta_1 RMS dec", "eta_2 RMS cen", "switch times sw [s]"]
+    thesis_row = ["**thesis**", *(fmt_thesis(t[m][q][0]) for q in ("e_rms", "tau_rms") for m in ("sw", "dec", "cen")),
+                  fmt_thesis(t["dec"]["eta1_rms"][0]), fmt_thesis(t["cen"]["eta2_rms"][0]), "at the inversion"]
+    rows = [thesis_row] + [[r["variant"], *(fmt_value(r[f"{q}_{m}"]) for q in ("e_rms", "tau_rms") for m in ("sw", "dec", "cen")),
+             fmt_value(r["eta1_rms_dec"]), fmt_value(r["eta2_rms_cen"]),
+             ", ".join(f"{t:.2f}" for t in r["switch_times_sw"]) or "none"] for r in data["rows"]]
+    return out + table(header, rows) + [""]
+
+
 def deviations_section(path: str | Path) -> list[str]:
     """The modelling choices where the thesis is silent or ambiguous, from ``deviations.yaml``
     (a list of {id, topic, thesis, choice, params}). A missing file is reported, not an error."""
@@ -245,6 +266,7 @@ def render(cfg: ReportCfg, metrics_root: str | Path, deviations_path: str | Path
         *counts_section(verdict_counts(results)),
         *claims_section(results),
         *tables_section(load_yaml(cfg.reference), metrics),
+        *sensitivity_section(load_yaml(cfg.reference), metrics),
         *deviations_section(deviations_path),
     ]
     return "\n".join(lines).rstrip("\n") + "\n"
