@@ -1,0 +1,181 @@
+# The stage graph: the only pipeline definition. Paths come from params.yaml (figures_dir,
+# metrics_dir, data_dir); each stage tracks only the params keys it reads and the library
+# packages it imports. Metrics, figures and thesis_tables.md are git-tracked (cache: false).
+stages:
+  ch2_trajectories:
+    cmd: python pipeline/ch2_trajectories.py
+    deps:
+      - pipeline/ch2_trajectories.py
+      - selfconf/control/trajectories.py
+      - selfconf/config.py
+      - selfconf/io.py
+      - selfconf/report/plotting.py
+    params:
+      - ch2
+    metrics:
+      - ${metrics_dir}/ch2_trajectories.json:
+          cache: false
+    outs:
+      - ${figures_dir}/fig_2_9.png:
+          cache: false
+      - ${figures_dir}/fig_2_10.png:
+          cache: false
+      - ${figures_dir}/fig_2_11.png:
+          cache: false
+
+  ch5_smc:
+    cmd: python pipeline/ch5_smc.py
+    deps:
+      - pipeline/ch5_smc.py
+      - selfconf/control/smc_example.py
+      - selfconf/config.py
+      - selfconf/io.py
+      - selfconf/report/plotting.py
+    params:
+      - ch5.smc
+    metrics:
+      - ${metrics_dir}/ch5_smc.json:
+          cache: false
+    outs:
+      - ${figures_dir}/fig_5_1.png:
+          cache: false
+
+  ch5_vga:
+    cmd: python pipeline/ch5_vga.py
+    deps:
+      - pipeline/ch5_vga.py
+      - selfconf/control
+      - selfconf/robots
+      - selfconf/config.py
+      - selfconf/io.py
+      - selfconf/report/figures_ch5.py
+      - selfconf/report/plotting.py
+    params:
+      - ch5.vga
+    outs:
+      - ${data_dir}/ch5/vga.npz
+      - ${figures_dir}/fig_5_4.png:
+          cache: false
+      - ${figures_dir}/fig_5_5.png:
+          cache: false
+      - ${figures_dir}/fig_5_6.png:
+          cache: false
+    metrics:
+      - ${metrics_dir}/ch5_vga.json:
+          cache: false
+
+  ch5_comau:
+    cmd: python pipeline/ch5_comau.py
+    deps:
+      - pipeline/ch5_comau.py
+      - selfconf/control
+      - selfconf/robots
+      - selfconf/config.py
+      - selfconf/io.py
+      - selfconf/report/figures_ch5.py
+      - selfconf/report/plotting.py
+    params:
+      - ch5.comau.robot
+      - ch5.comau.control
+      - ch5.comau.sim
+      - ch5.comau.cruise_factor
+      - ch5.comau.examples
+    outs:
+      - ${data_dir}/ch5/comau_ex1_sw.npz
+      - ${data_dir}/ch5/comau_ex2_sw.npz
+      - ${figures_dir}/fig_5_7.png:
+          cache: false
+      - ${figures_dir}/fig_5_8.png:
+          cache: false
+      - ${figures_dir}/fig_5_9.png:
+          cache: false
+      - ${figures_dir}/fig_5_10.png:
+          cache: false
+      - ${figures_dir}/fig_5_11.png:
+          cache: false
+      - ${figures_dir}/fig_5_12.png:
+          cache: false
+      - ${figures_dir}/fig_5_13.png:
+          cache: false
+    metrics:
+      - ${metrics_dir}/ch5_comau.json:
+          cache: false
+
+  ch5_profiles:
+    cmd: python pipeline/ch5_profiles.py
+    deps:
+      - pipeline/ch5_profiles.py
+      - selfconf/control
+      - selfconf/robots
+      - selfconf/config.py
+      - selfconf/io.py
+      - selfconf/report/figures_ch5.py
+      - selfconf/report/plotting.py
+    params:
+      - ch5.comau.robot
+      - ch5.comau.control
+      - ch5.comau.sim
+      - ch5.comau.cruise_factor
+      - ch5.comau.examples
+      - ch5.comau.profiles
+    outs:
+      - ${figures_dir}/fig_5_14.png:
+          cache: false
+    metrics:
+      - ${metrics_dir}/ch5_profiles.json:
+          cache: false
+
+  ch5_adrc:
+    cmd: python pipeline/ch5_adrc.py
+    deps:
+      - pipeline/ch5_adrc.py
+      - selfconf/control
+      - selfconf/robots
+      - selfconf/config.py
+      - selfconf/io.py
+    params:
+      - ch5.comau.robot
+      - ch5.comau.control
+      - ch5.comau.sim
+      - ch5.comau.cruise_factor
+      - ch5.comau.examples
+    metrics:
+      - ${metrics_dir}/ch5_adrc.json:
+          cache: false
+
+  ch5_sensitivity:
+    cmd: python pipeline/ch5_sensitivity.py
+    deps:
+      - pipeline/ch5_sensitivity.py
+      - selfconf/control
+      - selfconf/robots
+      - selfconf/config.py
+      - selfconf/io.py
+    params:
+      - ch5.comau
+    metrics:
+      - ${metrics_dir}/ch5_sensitivity.json:
+          cache: false
+
+  report:
+    cmd: python pipeline/report.py
+    deps:
+      - pipeline/report.py
+      - selfconf/report
+      - selfconf/config.py
+      - ${report.reference}
+      - ${report.claims}
+      - ${report.deviations}
+      - ${metrics_dir}/ch2_trajectories.json
+      - ${metrics_dir}/ch5_smc.json
+      - ${metrics_dir}/ch5_vga.json
+      - ${metrics_dir}/ch5_comau.json
+      - ${metrics_dir}/ch5_profiles.json
+      - ${metrics_dir}/ch5_adrc.json
+      - ${metrics_dir}/ch5_sensitivity.json
+    params:
+      - report
+      - metrics_dir
+    outs:
+      - ${report.output}:
+          cache: false

@@ -1,0 +1,15 @@
+# The smoke configuration: params.yaml with these keys replaced. Same stages, same code path,
+# tiny budgets. Used by the pipeline integration tests (never written over the repo's params.yaml).
+ch2:
+  n_samples: 101
+ch5:
+  smc: {t_end: 2.0}
+  vga:
+    sim: {t_end: 5.0, log_every: 20}
+  comau:
+    sim: {t_end: 3.0, log_every: 100}
+    examples:
+      ex1: {t_inversion: 2.625}
+      ex2: {t_inversion: 1.5}
+    profiles: {qdd_max: [0.5, 12.2]}
+    sensitivity: {J_m_scale: [2.0]}

@@ -1,0 +1,100 @@
+"""End to end: the smoke configuration of the whole DVC pipeline, run in a temporary copy.
+
+`dvc repro` then `dvc repro -f` must give byte-identical dvc.lock, metrics, figures and
+thesis_tables.md, and a third `dvc repro` must rerun nothing. Also checks that a bad
+params.yaml stops the pipeline before any output is written.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from conftest import ROOT, smoke_params_dict
+
+pytestmark = pytest.mark.integration
+
+GENERATED = ("figures", "metrics", "data/ch5", "thesis_tables.md", "dvc.lock")
+
+
+def _env() -> dict:
+    env = dict(os.environ)
+    env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env.get('PATH', '')}"
+    env.update(OMP_NUM_THREADS="1", SOURCE_DATE_EPOCH="0", MPLBACKEND="Agg")
+    return env
+
+
+def _run(args, cwd, check=True):
+    proc = subprocess.run(args, cwd=cwd, env=_env(), capture_output=True, text=True)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"{' '.join(args)} failed ({proc.returncode}):\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+def _copy_repo(dest: Path, params: dict) -> Path:
+    files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=ROOT,
+                           capture_output=True, text=True, check=True).stdout.split()
+    for rel in files:
+        if rel.startswith(GENERATED) or not (ROOT / rel).is_file():
+            continue
+        (dest / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(ROOT / rel, dest / rel)
+    (dest / "params.yaml").write_text(yaml.safe_dump(params, sort_keys=False))
+    _run(["git", "init", "-q"], dest)
+    return dest
+
+
+def _outputs(root: Path) -> dict[str, bytes]:
+    out = {}
+    for name in ("dvc.lock", "thesis_tables.md"):
+        out[name] = (root / name).read_bytes()
+    for folder in ("figures", "metrics"):
+        for p in sorted((root / folder).glob("*")):
+            out[f"{folder}/{p.name}"] = p.read_bytes()
+    return out
+
+
+@pytest.fixture(scope="module")
+def smoke_repo(tmp_path_factory):
+    repo = _copy_repo(tmp_path_factory.mktemp("smoke"), smoke_params_dict())
+    _run([sys.executable, "-m", "dvc", "repro"], repo)
+    return repo
+
+
+def test_smoke_pipeline_is_deterministic_and_cached(smoke_repo):
+    first = _outputs(smoke_repo)
+    assert any(k.startswith("figures/fig_5_") for k in first)
+    _run([sys.executable, "-m", "dvc", "repro", "-f"], smoke_repo)
+    second = _outputs(smoke_repo)
+    assert first.keys() == second.keys()
+    changed = [k for k in first if first[k] != second[k]]
+    assert not changed, f"outputs differ between two runs with the same params: {changed}"
+    third = _run([sys.executable, "-m", "dvc", "repro"], smoke_repo)
+    assert "Running stage" not in third.stdout, third.stdout
+    status = _run([sys.executable, "-m", "dvc", "status"], smoke_repo)
+    assert "up to date" in status.stdout, status.stdout
+
+
+def test_smoke_report_judges_chapter_5(smoke_repo):
+    text = (smoke_repo / "thesis_tables.md").read_text()
+    for claim in ("C2.traj", "C5.smc", "C5.vga", "C5.switch", "C5.4", "C5.5", "C5.6"):
+        line = next(l for l in text.splitlines() if l.startswith(f"| {claim} |"))
+        assert "not yet run" not in line, line
+
+
+def test_bad_params_stop_before_any_output(tmp_path):
+    params = smoke_params_dict()
+    params["ch5"]["comau"]["control"]["dec"]["K_P"][1] = -1.0
+    params["ch5"]["vga"]["control"]["switching"]["T_dw"] = 0.0
+    repo = _copy_repo(tmp_path, params)
+    proc = _run([sys.executable, "-m", "dvc", "repro"], repo, check=False)
+    assert proc.returncode != 0
+    log = proc.stdout + proc.stderr
+    assert "ch5.comau.control.dec.K_P.1" in log or "ch5.vga.control.switching.T_dw" in log, log
+    assert not (repo / "metrics").exists() or not any((repo / "metrics").iterdir())
