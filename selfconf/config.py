@@ -9,7 +9,7 @@ allowed, before any stage writes output::
 
     params.yaml: invalid parameters
       - ch5.comau.control.dec.K_P.1: Input should be greater than 0 (got -1.0)
-      - ch5.vga.switching.T_dw: Input should be greater than 0 (got 0.0)
+      - ch5.vga.control.switching.T_dw: Input should be greater than 0 (got 0.0)
 """
 
 from __future__ import annotations

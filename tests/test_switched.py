@@ -337,7 +337,8 @@ def test_forced_switching_waits_for_dwell_time(params, method):
     times = _check_dwell(res, T_dw)
     # the thresholds want a switch at every step, so it happens exactly each time it is allowed
     np.testing.assert_allclose(times, T_dw * np.arange(1, times.size + 1), atol=1e-9)
-    assert times.size == int(round(setup.reference.q.shape[0] * setup.dt / T_dw))
+    # every allowed instant strictly inside the run (a switch decided after the last step never acts)
+    assert times.size == int(round(setup.reference.q.shape[0] * setup.dt / T_dw)) - 1
     for mode, sigma in (("dec", 1), ("cen", 2)):
         r = run_case(setup, ctrl, mode, method)
         assert r.summary["switch_times"] == [] and np.all(r.sigma == sigma)

@@ -31,7 +31,7 @@ structure starts with Sigma = 0 and a filter state chosen so that the torque is 
 ``method = ADRC`` replaces ISM by a linear extended state observer per joint (Sec 5.6): on
 y = q, ydd = f + b0 u with b0 = 1/m (dec., torque input) or 1 (cen., after inverse dynamics),
 z' = (z2 + b1 eps, z3 + b0 u + b2 eps, b3 eps), eps = q - z1, (b1, b2, b3) = (3w, 3w^2, w^3);
-u = (qdd* + K_D (qd* - z2) + K_P (q* - z1) - z3) / b0 and eta_hat = -z3 (times m for dec.).
+u = (qdd* + K_D (qd* - z2) + K_P (q* - z1) - z3) / b0 and eta_hat = -z3 (times m for a torque-domain dec.).
 
 Every step runs at the simulation step dt; the plant is integrated by semi-implicit Euler.
 """
@@ -205,8 +205,8 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
         # estimate (eta_hat) and metric J (5.36): RMS over the joints
         Jsq = 0.0
         for i in range(n):
-            if method == 1:
-                v[i] = -z3[i] * (m_dec[i] if sigma == 1 else 1.0)
+            if method == 1:  # in the units of the ISM estimate: torque only for a torque-domain dec.
+                v[i] = -z3[i] * (m_dec[i] if (sigma == 1 and dec_torque) else 1.0)
             Jsq += v[i] * v[i]
         J = math.sqrt(Jsq / n)
 
@@ -226,6 +226,24 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
                 if t >= t_transient and a > max_Sigma_after[i]:
                     max_Sigma_after[i] = a
         cnt[sigma - 1] += 1.0
+
+        if k % log_every == 0:
+            r = k // log_every
+            L_t[r] = t
+            L_sigma[r] = sigma
+            L_J[r] = J
+            for i in range(n):
+                L[0, r, i] = q[i]
+                L[1, r, i] = qd[i]
+                L[3, r, i] = qr[k, i]
+                L[4, r, i] = qdr[k, i]
+                L[5, r, i] = qddr[k, i]
+                L[6, r, i] = tau[i]
+                L[7, r, i] = Sig[i]
+                L[8, r, i] = s[i]
+                L[9, r, i] = phi[i]
+                L[10, r, i] = v[i]
+                L[11, r, i] = k_r[k, i]
 
         # ---------------------------------------------------------------- controller state update
         for i in range(n):
@@ -257,23 +275,8 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
         solve_spd(Bp, tmp, qdd)
 
         if k % log_every == 0:
-            r = k // log_every
-            L_t[r] = t
-            L_sigma[r] = sigma
-            L_J[r] = J
             for i in range(n):
-                L[0, r, i] = q[i]
-                L[1, r, i] = qd[i]
-                L[2, r, i] = qdd[i]
-                L[3, r, i] = qr[k, i]
-                L[4, r, i] = qdr[k, i]
-                L[5, r, i] = qddr[k, i]
-                L[6, r, i] = tau[i]
-                L[7, r, i] = Sig[i]
-                L[8, r, i] = s[i]
-                L[9, r, i] = phi[i]
-                L[10, r, i] = v[i]
-                L[11, r, i] = k_r[k, i]
+                L[2, k // log_every, i] = qdd[i]
 
         for i in range(n):
             qd[i] += dt * qdd[i]
@@ -281,7 +284,7 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
             tau_prev[i] = tau[i]
 
         # ---------------------------------------------------------------- switching block (5.37)
-        if mode == MODE_SWITCHED and (t + dt) - t_last >= T_dw - 1e-12:
+        if mode == MODE_SWITCHED and k < n_steps - 1 and (t + dt) - t_last >= T_dw - 1e-12:
             new = sigma
             if sigma == 1 and J > P_up:
                 new = 2
@@ -351,11 +354,25 @@ def simulate(robot, ctrl, reference: Reference, dt: float, q0, *, k_r=None, k_r_
     n_steps, n = reference.q.shape
     if robot.n != n:
         raise ValueError(f"reference has {n} joints, robot has {robot.n}")
+    for name in ("qd", "qdd"):
+        if getattr(reference, name).shape != (n_steps, n):
+            raise ValueError(f"reference.{name} has shape {getattr(reference, name).shape}, expected {(n_steps, n)}")
+    for name, vals in (("dec.K", ctrl.dec.K), ("dec.K_P", ctrl.dec.K_P), ("dec.K_D", ctrl.dec.K_D),
+                       ("cen.K", ctrl.cen.K), ("cen.K_P", ctrl.cen.K_P), ("cen.K_D", ctrl.cen.K_D),
+                       ("S_lambda", ctrl.S_lambda)):
+        if len(vals) != n:
+            raise ValueError(f"controller {name} has {len(vals)} entries, the robot has {n} joints")
     k_r_nominal = np.ones(n) if k_r_nominal is None else np.asarray(k_r_nominal, float)
+    if k_r_nominal.shape != (n,):
+        raise ValueError(f"k_r_nominal has shape {k_r_nominal.shape}, expected ({n},)")
     if k_r is None:
         k_r = np.broadcast_to(k_r_nominal, (n_steps, n))
     k_r = np.ascontiguousarray(k_r, dtype=float)
+    if k_r.shape != (n_steps, n):
+        raise ValueError(f"k_r has shape {k_r.shape}, expected (n_steps, n) = {(n_steps, n)}")
     q0 = np.asarray(q0, float)
+    if q0.shape != (n,):
+        raise ValueError(f"q0 has shape {q0.shape}, expected ({n},)")
     B_bar = np.diag(robot.B(reference.q[0]))
     f = lambda x: np.asarray(x, float)  # noqa: E731
     out = simulate_core(
