@@ -113,6 +113,14 @@ def c5_5(metrics: Metrics, spec: dict) -> ClaimResult:
         why = f"no improvement on both metrics in {len(bad)} of {len(rows)} rows (qdd_max = {qdd})"
         if verdict == "not reproduced":
             why += "; a mean improvement is not positive"
+        n1 = sum(r["d_eta1_pct"] > 0 for r in rows)
+        n2 = sum(r["d_eta2_pct"] > 0 for r in rows)
+        frac = sum(r.get("fraction_centralized", 0.0) for r in rows) / len(rows)
+        why += (f". eta_1 improves in {n1}/{len(rows)} rows, eta_2 in {n2}/{len(rows)}: the switched scheme is "
+                f"centralized only on the fast return stroke ({100 * frac:.0f}% of a run on average), where this "
+                "model's centralized perturbation (friction-replica error D5.8 plus inertial coupling) is largest, "
+                "so its eta_2 RMS exceeds the centralized-only average. A lower switched eta_2, as in the thesis, "
+                "needs a model error largest at low speed; the thesis does not say what its n_hat omits")
     return ClaimResult(shown, verdict, why)
 
 
@@ -170,4 +178,13 @@ def c5_switch(metrics: Metrics, spec: dict) -> ClaimResult:
     first = f"first at {r1['switch_times'][0]:.4g} s" if r1["switch_times"] else "none"
     shown = (f"ex1: sigma0 {r1['sigma0']}, {_n_switches(r1['switch_times'])} ({first}); "
              f"ex2: sigma0 {r2['sigma0']}, {_n_switches(r2['switch_times'])}")
-    return _checks_result(checks, shown)
+    res = _checks_result(checks, shown)
+    if r2["switch_times"]:
+        t2, tinv = r2["switch_times"][0], ex2["t_inversion"]
+        side = "after" if t2 >= tinv else "before"
+        res = ClaimResult(res.reproduced, res.verdict, res.why + (
+            f". Example 2 leaves the decentralized structure at {t2:.3g} s, {side} its inversion at {tinv:g} s: "
+            "there joint 1 moves against gravity while its Coulomb friction (gamma_7 = 190 N m) adds to it, and "
+            "J_1 crosses P_tau. The thesis' angle and gravity conventions cannot be recovered from the text "
+            "(Deviations D5.3-D5.4; the sensitivity table shows that the other gravity conventions already make Example 1 switch early)"))
+    return res
