@@ -65,6 +65,15 @@ def _sgn(x):
 
 
 @njit(cache=True)
+def _input_weight(sigma, dec_torque, m):
+    """W of the module docstring: 1 for the centralized structure and a torque-domain
+    decentralized one, the joint inertia m for an acceleration-domain decentralized one."""
+    if sigma == 1 and not dec_torque:
+        return m
+    return 1.0
+
+
+@njit(cache=True)
 def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qdr, qddr, dt,
                   dec_K, dec_KP, dec_KD, cen_K, cen_KP, cen_KD, lam, mu, dec_torque, fric_scale,
                   P_up, P_down, T_dw, sigma0, mode, method, w_dec, w_cen, t_transient, log_every):
@@ -161,7 +170,7 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
                     ed = qdr[k, i] - qd[i]
                     u0 = qddr[k, i] + KD[i] * ed + KP[i] * e
                     if sigma == 1:
-                        w = 1.0 if dec_torque else m_dec[i]
+                        w = _input_weight(1, dec_torque, m_dec[i])
                         pd = u0 - qddr[k, i]
                         v[i] = (tau_prev[i] - m_dec[i] * qddr[k, i]) / w - pd
                         z3[i] = (m_dec[i] * qddr[k, i] + w * pd - tau_prev[i]) / m_dec[i]
@@ -174,9 +183,6 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
         for i in range(n):
             e = qr[k, i] - q[i]
             ed = qdr[k, i] - qd[i]
-            w = 1.0
-            if sigma == 1:
-                w = 1.0 if dec_torque else m_dec[i]
             if method == 0:
                 Sig[i] = s[i] + phi[i]
                 u1[i] = K[i] * _sgn(Sig[i])
@@ -185,7 +191,7 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
                 acc_cmd[i] = qddr[k, i] + KD[i] * (qdr[k, i] - z2[i]) + KP[i] * (qr[k, i] - z1[i])
         if sigma == 1:
             for i in range(n):
-                w = 1.0 if dec_torque else m_dec[i]
+                w = _input_weight(1, dec_torque, m_dec[i])
                 if method == 0:
                     tau[i] = m_dec[i] * qddr[k, i] + w * (acc_cmd[i] - qddr[k, i] + v[i])
                 else:
@@ -250,11 +256,8 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
             e = qr[k, i] - q[i]
             ed = qdr[k, i] - qd[i]
             if method == 0:
-                w = 1.0
-                mm = 1.0
-                if sigma == 1:
-                    mm = m_dec[i]
-                    w = 1.0 if dec_torque else m_dec[i]
+                w = _input_weight(sigma, dec_torque, m_dec[i])
+                mm = m_dec[i] if sigma == 1 else 1.0
                 f_nom = -w * (KD[i] * ed + KP[i] * e + v[i] - u1[i]) / mm
                 phi[i] -= dt * (lam[i] * ed + f_nom)
                 v[i] += dt / mu * (u1[i] - v[i])
