@@ -77,6 +77,49 @@ ch5:
     sensitivity:
       J_m_scale: [0.5, 2.0]
 
+ch9:                       # Chapter 9: end-to-end collision avoidance with NAF (Table 9.1, Sec 9.3-9.4)
+  episodes: 550
+  seeds: [0, 1, 2]
+  checkpoint_case: case4   # Figure 9.8: checkpoint every eval.checkpoint_every episodes, 30 tests each
+  reward: {c1: 1000.0, c2: 200.0, c3: 60.0, delta: 0.1, p: 8.0, d_ref: 0.2, k_r: 2.0}
+  scene:                   # sizes Sec 9.3; placements (line_x, path_x, path_z) ours
+    line_width: 2.25
+    line_depth: 0.4
+    line_height: 0.875
+    line_x: 0.95
+    target_distance: 0.6
+    obstacle_radius: 0.25
+    obstacle_speed: 0.2
+    path_length: 2.25
+    path_x: 0.55
+    path_z: 1.05
+    obstacle_motion: {p_reverse: 0.02, p_stop: 0.01, stop_steps: [5, 30]}   # ours
+  env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 400.0}
+  naf:
+    learning_rate: 1.0e-3
+    gamma: 0.99
+    tau: 1.0e-3
+    net_arch: [256, 256]     # ours
+    batch_size: 128          # ours
+    buffer_size: 1000000
+    learning_starts: 1000    # ours
+    gradient_steps: 1
+    max_grad_norm: 10.0      # ours
+    reward_scale: 1.0e-3     # ours
+    normalize_input: true
+    noise_scale: 1.0
+    noise_decay: 0.01
+    noise_theta: 0.15        # ours
+    noise_sigma: 0.2         # ours
+  eval: {n_sims: 30, checkpoint_every: 10, converged_after: 300, seed_offset: 10000}
+  cases:
+    case1: {target: fixed,  obstacle: deterministic}
+    case2: {target: fixed,  obstacle: random}
+    case3: {target: random, obstacle: deterministic}
+    case4: {target: random, obstacle: random}
+    case2_random_init: {target: fixed,  obstacle: random, random_init: true}
+    case4_random_init: {target: random, obstacle: random, random_init: true}
+
 report:
   reference: data/reference/thesis_values.yaml
   claims: data/reference/claims.yaml

@@ -306,6 +306,119 @@ class Ch5Cfg(Strict):
         return self
 
 
+# --------------------------------------------------------------------------------------------
+# Chapter 9: end-to-end collision avoidance with NAF (Sec 9.2-9.4, Table 9.1)
+# --------------------------------------------------------------------------------------------
+class RewardCfg(Strict):
+    """Reward (9.6)-(9.10); every default is Table 9.1."""
+
+    c1: NonNegFloat = 1000.0  #: weight of the tracking term R_T (9.7)
+    c2: NonNegFloat = 200.0  #: weight of the action term R_A = ||qdot*||^2 (9.8)
+    c3: PosFloat = 60.0  #: weight of the obstacle term R_O (9.10)
+    delta: PosFloat = 0.1  #: Huber threshold of (9.7), m
+    p: PosFloat = 8.0  #: decay exponent of (9.9)
+    d_ref: PosFloat = 0.2  #: reference distance of (9.9), m
+    k_r: NonNegFloat = 2.0  #: minimum proportion R_O / R_T of (9.10)
+
+
+class ObstacleMotionCfg(Strict):
+    """Random obstacle motion of Cases 2 and 4 (Sec 9.4: 'can change direction at any time or
+    stop for an interval of time'). The rates are ours."""
+
+    p_reverse: Annotated[float, Field(ge=0, le=1)] = 0.02  #: per control step
+    p_stop: Annotated[float, Field(ge=0, le=1)] = 0.01  #: per control step, while moving
+    stop_steps: tuple[PosInt, PosInt] = (5, 30)  #: uniform stop length, control steps
+
+
+class SceneCfg(Strict):
+    """The scene of Sec 9.3 (Figure 9.3). Sizes are the thesis'; placements are ours."""
+
+    line_width: PosFloat = 2.25  #: production line extent along y, m
+    line_depth: PosFloat = 0.4  #: production line extent along x, m
+    line_height: PosFloat = 0.875  #: production line height above the floor, m
+    line_x: PosFloat = 0.95  #: line centre, distance from the robot base along x, m (ours)
+    target_distance: PosFloat = 0.6  #: fixed target: distance from the home end-effector, m
+    obstacle_radius: PosFloat = 0.25  #: m
+    obstacle_speed: PosFloat = 0.2  #: m/s
+    path_length: PosFloat = 2.25  #: obstacle path along y, m
+    path_x: PosFloat = 0.55  #: obstacle path, distance from the base along x, m (ours)
+    path_z: PosFloat = 1.05  #: obstacle path height, m (ours)
+    obstacle_motion: ObstacleMotionCfg = ObstacleMotionCfg()
+
+
+class TaskCfg(Strict):
+    """One collision-avoidance case (Sec 9.4): target and obstacle behaviour, initial pose."""
+
+    target: Literal["fixed", "random"]
+    obstacle: Literal["deterministic", "random"]
+    random_init: bool = False  #: q0 uniform over the joint ranges (Sec 9.4, 'Random initial configuration')
+
+
+class EnvCfg(Strict):
+    """Timing of the episode (Table 9.1) and of the physics (Sec 9.3.1)."""
+
+    n_steps: PosInt = 360  #: control steps per episode
+    control_dt: PosFloat = 0.05  #: s
+    physics_dt: PosFloat = 0.005  #: s (200 Hz)
+    velocity_gain: PosFloat = 400.0  #: low-level velocity loop bandwidth, 1/s (ours: 'near-perfect tracking')
+
+    @model_validator(mode="after")
+    def _substeps(self) -> "EnvCfg":
+        n = self.control_dt / self.physics_dt
+        if abs(n - round(n)) > 1e-9:
+            raise ValueError(f"control_dt={self.control_dt} is not a multiple of physics_dt={self.physics_dt}")
+        return self
+
+
+class NAFCfg(Strict):
+    """NAF hyperparameters (Algorithm 2, Table 9.1; the network and batch are ours)."""
+
+    learning_rate: PosFloat = 1.0e-3  #: eta, Table 9.1
+    gamma: Annotated[float, Field(gt=0, lt=1)] = 0.99  #: Table 9.1
+    tau: Annotated[float, Field(gt=0, le=1)] = 1.0e-3  #: Table 9.1
+    net_arch: tuple[PosInt, ...] = (256, 256)
+    batch_size: PosInt = 128
+    buffer_size: PosInt = 1_000_000
+    learning_starts: Annotated[int, Field(ge=0)] = 1000
+    gradient_steps: PosInt = 1  #: per environment step
+    max_grad_norm: PosFloat = 10.0
+    reward_scale: PosFloat = 1.0e-3  #: rewards of (9.6) are O(1e3) per step (ours)
+    normalize_input: bool = True  #: 'normalize the mini batch', Algorithm 2
+    noise_scale: NonNegFloat = 1.0  #: Table 9.1
+    noise_decay: Annotated[float, Field(ge=0, lt=1)] = 0.01  #: per episode, Table 9.1
+    noise_theta: PosFloat = 0.15  #: OU mean reversion (ours)
+    noise_sigma: PosFloat = 0.2  #: OU diffusion, in the scaled action space (ours)
+
+
+class EvalCfg(Strict):
+    """Tests of a trained policy (Sec 9.4.1, Figure 9.8)."""
+
+    n_sims: PosInt = 30  #: test simulations per case
+    checkpoint_every: PosInt = 10  #: episodes between the Figure 9.8 checkpoints (Case 4)
+    converged_after: Annotated[int, Field(ge=0)] = 300  #: Table 9.2 'mean after 300 episodes'
+    seed_offset: Annotated[int, Field(ge=0)] = 10_000  #: test seeds never overlap training seeds
+
+
+class Ch9Cfg(Strict):
+    episodes: PosInt = 550  #: Sec 9.4
+    seeds: tuple[Annotated[int, Field(ge=0)], ...] = (0, 1, 2)
+    checkpoint_case: str = "case4"  #: the case tested every ``eval.checkpoint_every`` episodes
+    reward: RewardCfg = RewardCfg()
+    scene: SceneCfg = SceneCfg()
+    env: EnvCfg = EnvCfg()
+    naf: NAFCfg = NAFCfg()
+    eval: EvalCfg = EvalCfg()
+    cases: dict[str, TaskCfg]
+
+    @model_validator(mode="after")
+    def _cases(self) -> "Ch9Cfg":
+        if self.checkpoint_case not in self.cases:
+            raise ValueError(f"checkpoint_case={self.checkpoint_case!r} is not one of the cases {sorted(self.cases)}")
+        if len(set(self.seeds)) != len(self.seeds):
+            raise ValueError(f"seeds must be distinct (got {list(self.seeds)})")
+        return self
+
+
 class ReportCfg(Strict):
     """Where the report finds the thesis' own values and the claims to judge."""
 
@@ -320,6 +433,7 @@ class Params(Strict):
 
     ch2: Ch2Cfg = Ch2Cfg()
     ch5: Ch5Cfg
+    ch9: Ch9Cfg
     report: ReportCfg = ReportCfg()
     #: Where stages write figures and metrics (one paths home for every stage).
     figures_dir: str = "figures"

@@ -1,0 +1,1 @@
+"""dm_control tasks of the thesis and their Gymnasium adapter."""

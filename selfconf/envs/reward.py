@@ -1,0 +1,49 @@
+"""The collision-avoidance reward of Chapter 9, Eqs (9.6)-(9.10).
+
+One home for the reward: the dm_control task, the reward-surface figures (9.1, 9.2) and the
+later chapters (10-13) all call :func:`reward_terms` / :func:`reward`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from selfconf.config import RewardCfg
+
+
+def huber(d, delta: float):
+    """Huber loss (9.7): 1/2 d^2 for |d| < delta, delta (|d| - delta/2) otherwise."""
+    d = np.abs(np.asarray(d, dtype=float))
+    return np.where(d < delta, 0.5 * d * d, delta * (d - 0.5 * delta))
+
+
+def obstacle_term(d_obstacle, d_ref: float, p: float):
+    """(d_ref / (d_O + d_ref))^p of (9.9); d_O <= 0 (contact or penetration) gives 1."""
+    d = np.maximum(np.asarray(d_obstacle, dtype=float), 0.0)
+    return (d_ref / (d + d_ref)) ** p
+
+
+def reward_terms(d_target, u, d_obstacle, cfg: RewardCfg):
+    """The three unweighted terms (R_T, R_A, R_O) of (9.6).
+
+    Parameters
+    ----------
+    d_target : Euclidean end-effector to target distance d, m (scalar or array).
+    u : the action qdot*, rad/s, shape (..., n_joints).
+    d_obstacle : minimum robot-obstacle distance d_O, m (<= 0 is a collision).
+
+    R_T is the Huber loss (9.7), R_A = ||u||^2 (9.8), and R_O the corrected obstacle term (9.10),
+    max(k_r R_T / c3, (d_ref / (d_O + d_ref))^p), which keeps R_O at least k_r/c3 times R_T so that
+    a collision far from the target is not penalised less than one near it.
+    """
+    r_t = huber(d_target, cfg.delta)
+    u = np.asarray(u, dtype=float)
+    r_a = np.sum(u * u, axis=-1)
+    r_o = np.maximum(cfg.k_r * r_t / cfg.c3, obstacle_term(d_obstacle, cfg.d_ref, cfg.p))
+    return r_t, r_a, r_o
+
+
+def reward(d_target, u, d_obstacle, cfg: RewardCfg):
+    """r = -(c1 R_T + c2 R_A + c3 R_O), Eq. (9.6); always <= 0."""
+    r_t, r_a, r_o = reward_terms(d_target, u, d_obstacle, cfg)
+    return -(cfg.c1 * r_t + cfg.c2 * r_a + cfg.c3 * r_o)
