@@ -1,0 +1,98 @@
+"""Test simulations of a trained policy (Sec 9.4.1: 30 simulations per case; Figure 9.8).
+
+Each test simulation is one episode of the task with the policy's deterministic action mu(x)
+(the maximiser of Q, Eq. 3.22) and no exploration noise. Simulation i is seeded ``seed_offset + i``
+for every run and checkpoint, so all policies meet the same scenes (common random numbers) and
+the scenes never overlap the training seeds.
+
+The simulations run side by side: one batched forward pass of the network per control step for
+all of them.
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Sequence
+
+import numpy as np
+
+
+def rollouts(predict: Callable[[np.ndarray], np.ndarray], make_env: Callable[[int], object],
+             seeds: Sequence[int], trace: bool = False) -> dict[str, np.ndarray]:
+    """Run one episode per seed with ``predict`` (batch of observations -> batch of actions).
+
+    Returns per simulation: ``reward`` (total), ``rms_dt`` (RMS of the end-effector to target
+    distance d_t over the episode, m), ``collisions`` (steps with d_O <= 0), ``min_d_obstacle`` (m);
+    with ``trace`` also ``d_target`` and ``d_obstacle`` per step, shape (n_sims, n_steps).
+    """
+    envs = [make_env(int(s)) for s in seeds]
+    obs = np.stack([env.reset(seed=int(s))[0] for env, s in zip(envs, seeds)])
+    n = len(envs)
+    ret = np.zeros(n)
+    d_t, d_o = [], []
+    done = np.zeros(n, dtype=bool)
+    while not done.all():
+        actions = np.asarray(predict(obs))
+        rows_t, rows_o = np.full(n, np.nan), np.full(n, np.nan)
+        for i, env in enumerate(envs):
+            if done[i]:
+                continue
+            o, r, term, trunc, info = env.step(actions[i])
+            obs[i] = o
+            ret[i] += r
+            rows_t[i], rows_o[i] = info["d_target"], info["d_obstacle"]
+            done[i] = term or trunc
+        d_t.append(rows_t)
+        d_o.append(rows_o)
+    d_t, d_o = np.array(d_t).T, np.array(d_o).T
+    out = {
+        "reward": ret,
+        "rms_dt": np.sqrt(np.nanmean(d_t**2, axis=1)),
+        "collisions": np.sum(d_o <= 0.0, axis=1).astype(float),
+        "min_d_obstacle": np.nanmin(d_o, axis=1),
+    }
+    if trace:
+        out["d_target"], out["d_obstacle"] = d_t, d_o
+    for env in envs:
+        env.close()
+    return out
+
+
+def model_predict(model) -> Callable[[np.ndarray], np.ndarray]:
+    """The deterministic policy mu(x) of an SB3 model, for :func:`rollouts`."""
+    return lambda obs: model.predict(obs, deterministic=True)[0]
+
+
+def scene_seeds(n_sims: int, seed_offset: int) -> list[int]:
+    """The scenes of the test simulations (the same for every run and checkpoint)."""
+    return [seed_offset + i for i in range(n_sims)]
+
+
+def evaluate_run(cfg, paths, progress: bool = True) -> dict:
+    """Test the final policy of one run (and its checkpoints when it has them); write the results.
+
+    ``cfg`` is the ``Ch9Cfg``, ``paths`` a :class:`selfconf.rl.training.RunPaths`. Writes
+    ``paths.eval`` (per-simulation indices, and per-checkpoint ones) and ``paths.trace``.
+    """
+    from tqdm import tqdm
+
+    from selfconf.io import save_npz, write_json
+    from selfconf.rl.training import CHECKPOINTS, WEIGHTS, load_agent, load_weights
+
+    seeds = scene_seeds(cfg.eval.n_sims, cfg.eval.seed_offset)
+    model, make_env = load_agent(cfg, paths.case, paths.train / WEIGHTS, paths.seed)
+    final = rollouts(model_predict(model), make_env, seeds, trace=True)
+    trace = {k: final.pop(k) for k in ("d_target", "d_obstacle")}
+    result = {"case": paths.case, "seed": paths.seed, "test_seeds": seeds, "final": final}
+    ckpts = sorted((paths.train / CHECKPOINTS).glob("ep*.npz"))
+    if ckpts:
+        rows = {"episode": [], "rms_dt": [], "collisions": [], "reward": []}
+        for path in tqdm(ckpts, desc=f"checkpoints {paths.name}", disable=not progress, leave=False):
+            load_weights(model, path)
+            res = rollouts(model_predict(model), make_env, seeds)
+            rows["episode"].append(int(path.stem[2:]))
+            for k in ("rms_dt", "collisions", "reward"):
+                rows[k].append(res[k])
+        result["checkpoints"] = rows
+    write_json(paths.eval, result)
+    save_npz(paths.trace, **trace)
+    return result

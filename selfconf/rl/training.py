@@ -1,0 +1,360 @@
+"""Training of the Chapter 9 collision-avoidance agents with NAF (Algorithm 2, Sec 9.4).
+
+One training = one (case, seed): ``episodes`` episodes of ``n_steps`` control steps with one
+gradient step per environment step. What it leaves behind (:func:`train`):
+
+- ``weights.npz``: the Q network's state (online, target, input normaliser), written
+  deterministically, so downstream stages depend on an artifact whose bytes repeat;
+- ``episodes.json``: one row per training episode (total reward, mean loss, RMS(d_t), collision
+  count, minimum robot-obstacle distance, noise scale);
+- ``checkpoints/epNNNN.npz`` every ``checkpoint_every`` episodes, when asked (Figure 9.8);
+- ``model.zip`` and ``replay_buffer.pkl`` (SB3's own formats, for ``NAF.load`` and
+  ``load_replay_buffer``; the zip is not byte-stable, so nothing hashes it downstream).
+
+Determinism and resuming: episode k of run ``seed`` is seeded by :func:`episode_seed` (seed, k),
+so an episode's scene never depends on the history. Every ``checkpoint_every`` episodes the whole
+learner state (weights, optimiser, noise, replay buffer, every RNG) is written to a work folder;
+an interrupted training called again with the same configuration continues from there and ends
+with the same bytes as an uninterrupted one (a test checks it).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import pickle
+import random
+import shutil
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import gymnasium as gym
+import numpy as np
+import torch
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.logger import Logger
+from stable_baselines3.common.vec_env import DummyVecEnv
+from tqdm import tqdm
+
+from selfconf.config import Ch9Cfg, TaskCfg
+from selfconf.io import save_npz, write_json
+from selfconf.rl.naf import NAF
+from selfconf.rl.noise import DecayingOUNoise
+
+#: Files of a finished training, relative to its output folder.
+WEIGHTS, EPISODES, CHECKPOINTS = "weights.npz", "episodes.json", "checkpoints"
+MODEL, BUFFER = "model.zip", "replay_buffer.pkl"
+_STATE = "state.pkl"
+
+
+@dataclass(frozen=True)
+class RunPaths:
+    """Where one (case, seed) run's artifacts live under ``data_dir`` (one home for the layout;
+    dvc.yaml spells the same paths)."""
+
+    data_dir: Path
+    case: str
+    seed: int
+
+    @property
+    def name(self) -> str:
+        return f"{self.case}_s{self.seed}"
+
+    def _at(self, kind: str) -> Path:
+        return Path(self.data_dir) / "ch9" / kind / self.name
+
+    @property
+    def train(self) -> Path:  # deterministic artifacts (DVC-cached)
+        return self._at("train")
+
+    @property
+    def models(self) -> Path:  # SB3 model.zip and replay buffer (DVC-cached)
+        return self._at("models")
+
+    @property
+    def work(self) -> Path:  # resume state, not a DVC output
+        return self._at(".resume")
+
+    @property
+    def timings(self) -> Path:  # wall time, outside every hashed output
+        return self._at("timings").with_suffix(".json")
+
+    @property
+    def eval(self) -> Path:
+        return self._at("eval").with_suffix(".json")
+
+    @property
+    def trace(self) -> Path:
+        return self._at("eval").with_suffix(".npz")
+
+
+def episode_seed(seed: int, episode: int) -> int:
+    """The seed of episode ``episode`` of run ``seed`` (independent streams, no overlap)."""
+    return int(np.random.SeedSequence([int(seed), int(episode)]).generate_state(1)[0])
+
+
+class EpisodeSeeding(gym.Wrapper):
+    """Seeds every reset from (run seed, episode index) and ignores seeds passed by callers.
+
+    SB3 seeds the first reset with the run seed and never again; here episode k is always the
+    same scene, whatever came before, which is what makes a resumed training exact.
+    """
+
+    def __init__(self, env: gym.Env, seed: int, episode: int = 0):
+        super().__init__(env)
+        self.base_seed = int(seed)
+        self.episode = int(episode)
+
+    def reset(self, *, seed=None, options=None):
+        s = episode_seed(self.base_seed, self.episode)
+        self.episode += 1
+        return self.env.reset(seed=s, options=options)
+
+
+def make_gym(cfg: Ch9Cfg, task: TaskCfg, seed: int) -> gym.Env:
+    """The Gymnasium view of the Chapter 9 task (one home for how configs become an env)."""
+    from selfconf.envs.gym_adapter import make_gym_env
+
+    return make_gym_env(task, cfg.scene, cfg.env, cfg.reward, seed)
+
+
+def make_agent(cfg: Ch9Cfg, env, seed: int) -> NAF:
+    """NAF with the hyperparameters of ``cfg.naf`` (Table 9.1 + ours) on ``env``."""
+    n = cfg.naf
+    action_dim = int(np.prod(env.action_space.shape))
+    noise = DecayingOUNoise.for_action_dim(
+        action_dim, sigma=n.noise_sigma, theta=n.noise_theta, scale=n.noise_scale,
+        decay=n.noise_decay, seed=np.random.SeedSequence([int(seed), 0x0A0]),
+    )
+    return NAF(
+        "MlpPolicy", env, learning_rate=n.learning_rate, buffer_size=n.buffer_size,
+        learning_starts=n.learning_starts, batch_size=n.batch_size, tau=n.tau, gamma=n.gamma,
+        train_freq=1, gradient_steps=n.gradient_steps, action_noise=noise,
+        reward_scale=n.reward_scale, normalize_input=n.normalize_input, max_grad_norm=n.max_grad_norm,
+        policy_kwargs={"net_arch": list(n.net_arch)}, seed=int(seed), device="cpu", verbose=0,
+    )
+
+
+def policy_state(model: NAF) -> dict[str, np.ndarray]:
+    """The policy's tensors (online and target Q networks, normaliser) as numpy arrays."""
+    return {k: v.detach().cpu().numpy().copy() for k, v in model.policy.state_dict().items()}
+
+
+def save_weights(model: NAF, path) -> Path:
+    """Write :func:`policy_state` deterministically (same weights -> same bytes)."""
+    return save_npz(path, **policy_state(model))
+
+
+def load_weights(model: NAF, path) -> NAF:
+    """Load a ``weights.npz`` into ``model``'s policy, naming the file if it does not fit."""
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"{path}: no such weights file (run the training stage first)")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            state = {k: torch.as_tensor(z[k]) for k in z.files}
+    except Exception as exc:  # zipfile/ValueError on a truncated or foreign file
+        raise ValueError(f"{path}: not a readable weights file ({exc})") from exc
+    own = model.policy.state_dict()
+    missing, extra = sorted(set(own) - set(state)), sorted(set(state) - set(own))
+    bad = [k for k in own if k in state and tuple(state[k].shape) != tuple(own[k].shape)]
+    if missing or extra or bad:
+        detail = "; ".join(
+            f"{label}: {', '.join(keys[:4])}{' ...' if len(keys) > 4 else ''}"
+            for label, keys in (("missing", missing), ("unexpected", extra),
+                                ("shape differs", [f"{k} {tuple(state[k].shape)} vs {tuple(own[k].shape)}" for k in bad]))
+            if keys)
+        raise ValueError(f"{path}: weights do not fit this network ({detail})")
+    model.policy.load_state_dict(state)
+    return model
+
+
+def config_key(cfg: Ch9Cfg, case: str, seed: int) -> str:
+    """Hash of everything that shapes a training (not the eval settings): a resume guard."""
+    parts = {
+        "case": cfg.cases[case].model_dump(), "seed": seed, "episodes": cfg.episodes,
+        "reward": cfg.reward.model_dump(), "scene": cfg.scene.model_dump(), "env": cfg.env.model_dump(),
+        "naf": cfg.naf.model_dump(), "checkpoint_every": cfg.eval.checkpoint_every,
+    }
+    return hashlib.sha256(json.dumps(parts, sort_keys=True, default=list).encode()).hexdigest()[:16]
+
+
+class EpisodeLog(BaseCallback):
+    """Per-episode statistics, checkpoints and the resume state of one training.
+
+    At every episode end it appends a row; every ``checkpoint_every`` episodes, at the start of the
+    next step (after that step's gradient update), it writes the checkpoint weights (if asked) and
+    the full resume state. ``stop_after`` ends learning after that many episodes (what an
+    interruption does; used by tests).
+    """
+
+    def __init__(self, out_dir: Path, work_dir: Path, key: str, seeder: EpisodeSeeding, episodes: int,
+                 checkpoint_every: int, save_checkpoints: bool, rows: list | None = None,
+                 stop_after: int | None = None, progress: bool = True, desc: str = ""):
+        super().__init__(verbose=0)
+        self.out_dir, self.work_dir, self.key, self.seeder = out_dir, work_dir, key, seeder
+        self.episodes, self.every, self.save_ckpt = episodes, checkpoint_every, save_checkpoints
+        self.rows = list(rows or [])
+        self.stop_after, self.progress, self.desc = stop_after, progress, desc
+        self._pending = False
+        self._reset_episode()
+
+    def _reset_episode(self):
+        self._ret, self._d2, self._n, self._coll, self._min_do = 0.0, 0.0, 0, 0, np.inf
+        self._loss_sum, self._loss_n, self._scale = 0.0, 0, float("nan")
+
+    def _on_training_start(self) -> None:
+        # SB3's learn() resets the noise once at start; the decay follows episodes, not learn() calls.
+        self.model.action_noise.episode = len(self.rows)
+        self.bar = tqdm(total=self.episodes, initial=len(self.rows), desc=self.desc, unit="ep",
+                        disable=not self.progress, mininterval=2.0, leave=False)
+
+    def _on_rollout_start(self) -> None:
+        if self._pending:
+            self._pending = False
+            self._checkpoint()
+
+    def _on_step(self) -> bool:
+        info = self.locals["infos"][0]
+        if self._n == 0:  # the scale this episode's noise was drawn with
+            self._scale = float(self.model.action_noise.scale)
+        self._ret += float(self.locals["rewards"][0])
+        self._d2 += float(info["d_target"]) ** 2
+        self._n += 1
+        self._coll += int(bool(info["collision"]))
+        self._min_do = min(self._min_do, float(info["d_obstacle"]))
+        loss = getattr(self.model, "last_train_loss", float("nan"))
+        if self.model.num_timesteps > self.model.learning_starts and np.isfinite(loss):
+            self._loss_sum += loss
+            self._loss_n += 1
+        if not self.locals["dones"][0]:
+            return True
+        self.rows.append({
+            "episode": len(self.rows) + 1, "reward": self._ret,
+            "loss": self._loss_sum / self._loss_n if self._loss_n else float("nan"),
+            "rms_dt": float(np.sqrt(self._d2 / self._n)), "collisions": self._coll,
+            "min_d_obstacle": self._min_do, "noise_scale": self._scale,
+        })
+        self.bar.update(1)
+        self.bar.set_postfix(reward=f"{self._ret:.4g}", refresh=False)
+        if len(self.rows) % self.every == 0:
+            self._pending = True
+        self._reset_episode()
+        return self.stop_after is None or len(self.rows) < self.stop_after
+
+    def _on_training_end(self) -> None:
+        self.bar.close()
+        if self._pending:  # the last episode's checkpoint (its final update is done by now)
+            self._pending = False
+            self._checkpoint()
+
+    def _checkpoint(self) -> None:
+        ep = len(self.rows)
+        if self.save_ckpt:
+            save_weights(self.model, self.out_dir / CHECKPOINTS / f"ep{ep:04d}.npz")
+        if ep >= self.episodes:
+            return  # finished: train() writes the final artifacts
+        tmp = self.work_dir.with_name(self.work_dir.name + ".tmp")
+        shutil.rmtree(tmp, ignore_errors=True)
+        tmp.mkdir(parents=True)
+        self.model.save(tmp / MODEL)
+        self.model.save_replay_buffer(tmp / BUFFER)
+        state = {
+            "key": self.key, "rows": self.rows, "env_episode": self.seeder.episode,
+            "np": np.random.get_state(), "torch": torch.get_rng_state(), "py": random.getstate(),
+            "action_space": self.model.action_space.np_random.bit_generator.state,
+        }
+        with open(tmp / _STATE, "wb") as fh:
+            pickle.dump(state, fh)
+        shutil.rmtree(self.work_dir, ignore_errors=True)
+        tmp.replace(self.work_dir)
+
+
+def _resume(work_dir: Path, key: str, vec, seeder: EpisodeSeeding) -> tuple[NAF, list] | None:
+    """The learner saved at the last checkpoint, or None (no state, or state of another config)."""
+    path = work_dir / _STATE
+    if not path.exists():
+        return None
+    try:
+        with open(path, "rb") as fh:
+            state = pickle.load(fh)
+    except Exception as exc:
+        print(f"{path}: unreadable resume state ({exc}); starting afresh")
+        return None
+    if state.get("key") != key:
+        print(f"{work_dir}: resume state is for another configuration; starting afresh")
+        return None
+    model = NAF.load(work_dir / MODEL, env=vec, device="cpu", force_reset=False)
+    model.load_replay_buffer(work_dir / BUFFER)
+    np.random.set_state(state["np"])
+    torch.set_rng_state(state["torch"])
+    random.setstate(state["py"])
+    model.action_space.np_random.bit_generator.state = state["action_space"]
+    seeder.episode = state["env_episode"] - 1
+    obs = vec.reset()  # the scene the saved learner was about to act in
+    if not np.array_equal(obs, model._last_obs):
+        raise RuntimeError(f"{work_dir}: resumed environment does not match the saved observation")
+    print(f"resuming {work_dir.name} after episode {len(state['rows'])}")
+    return model, state["rows"]
+
+
+def train(cfg: Ch9Cfg, case: str, seed: int, out_dir, model_dir, work_dir, *,
+          save_checkpoints: bool = False, progress: bool = True, stop_after: int | None = None,
+          timings_path=None) -> list[dict]:
+    """Train NAF on ``case`` with ``seed`` (Sec 9.4); returns the per-episode rows.
+
+    ``out_dir`` receives the deterministic artifacts, ``model_dir`` SB3's model and replay buffer,
+    ``work_dir`` the resume state (removed when the training completes).
+    """
+    if case not in cfg.cases:
+        raise KeyError(f"unknown case {case!r}; params.yaml ch9.cases has {sorted(cfg.cases)}")
+    torch.set_num_threads(1)
+    out_dir, model_dir, work_dir = Path(out_dir), Path(model_dir), Path(work_dir)
+    key = config_key(cfg, case, seed)
+    seeder = EpisodeSeeding(make_gym(cfg, cfg.cases[case], seed), seed)
+    vec = DummyVecEnv([lambda: seeder])
+    resumed = _resume(work_dir, key, vec, seeder)
+    if resumed is None:
+        shutil.rmtree(out_dir / CHECKPOINTS, ignore_errors=True)
+        model, rows = make_agent(cfg, vec, seed), []
+    else:
+        model, rows = resumed
+    model.set_logger(Logger(folder=None, output_formats=[]))
+    total = cfg.episodes * cfg.env.n_steps
+    log = EpisodeLog(out_dir, work_dir, key, seeder, cfg.episodes, cfg.eval.checkpoint_every,
+                     save_checkpoints, rows, stop_after, progress, desc=f"{case} seed {seed}")
+    t0 = time.perf_counter()
+    model.learn(total - model.num_timesteps, callback=log, reset_num_timesteps=resumed is None,
+                log_interval=None)
+    elapsed = time.perf_counter() - t0
+    if len(log.rows) < cfg.episodes:
+        return log.rows  # interrupted (stop_after): the resume state is in work_dir
+    out_dir.mkdir(parents=True, exist_ok=True)
+    model_dir.mkdir(parents=True, exist_ok=True)
+    save_weights(model, out_dir / WEIGHTS)
+    write_json(out_dir / EPISODES, {"case": case, "seed": seed, "episodes": log.rows})
+    model.save(model_dir / MODEL)
+    model.save_replay_buffer(model_dir / BUFFER)
+    if timings_path is not None:  # outside every hashed output (architecture.md, Determinism)
+        write_json(timings_path, {"case": case, "seed": seed, "seconds": elapsed,
+                                  "steps": total, "resumed": resumed is not None})
+    shutil.rmtree(work_dir, ignore_errors=True)
+    return log.rows
+
+
+def load_agent(cfg: Ch9Cfg, case: str, weights, seed: int = 0) -> tuple[NAF, Callable[[int], gym.Env]]:
+    """A NAF agent holding ``weights`` and a factory of test environments of ``case`` by seed."""
+    torch.set_num_threads(1)
+    task = cfg.cases[case]
+    model = make_agent(cfg, make_gym(cfg, task, seed), seed)
+    load_weights(model, weights)
+    return model, (lambda s: make_gym(cfg, task, s))
+
+
+def read_episodes(path) -> list[dict[str, Any]]:
+    """The rows of an ``episodes.json``."""
+    from selfconf.io import read_json
+
+    return read_json(path)["episodes"]
