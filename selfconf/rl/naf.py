@@ -1,0 +1,290 @@
+"""Normalized Advantage Functions (NAF, Gu et al. 2016) as a stable-baselines3 algorithm (Sec 3.3.1, Algorithm 2).
+
+Used like SB3's built-ins::
+
+    model = NAF("MlpPolicy", "Pendulum-v1", seed=0).learn(20_000)
+    model.save("naf.zip"); model = NAF.load("naf.zip")
+
+The update is :meth:`NAF.train`; the networks are in :mod:`selfconf.rl.policies`.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.buffers import ReplayBuffer
+from stable_baselines3.common.noise import ActionNoise, VectorizedActionNoise
+from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
+from torch.nn import functional as F
+
+from selfconf.rl.noise import DecayingOUNoise
+from selfconf.rl.policies import MlpPolicy, NAFNetwork, NAFPolicy
+
+SelfNAF = TypeVar("SelfNAF", bound="NAF")
+
+#: ``action_noise`` value that builds the default exploration noise (see ``NAF``).
+DEFAULT_NOISE = "default"
+
+
+def naf_td_target(
+    rewards: th.Tensor,
+    dones: th.Tensor,
+    next_values: th.Tensor,
+    gamma: float | th.Tensor,
+    reward_scale: float = 1.0,
+) -> th.Tensor:
+    """Algorithm 2's target y = reward_scale * r + gamma * (1 - done) * V_target(x').
+
+    ``done`` is a true termination (SB3 already separates time-limit truncations), so a terminal
+    transition has y = reward_scale * r. ``gamma`` may be a per-sample tensor (n-step returns).
+    """
+    return reward_scale * rewards + gamma * (1.0 - dones) * next_values
+
+
+class NAF(OffPolicyAlgorithm):
+    """Normalized Advantage Functions: continuous Q-learning with Q = A + V, A quadratic in u.
+
+    Paper: Gu, Lillicrap, Sutskever, Levine, "Continuous Deep Q-Learning with Model-based
+    Acceleration", ICML 2016 (https://arxiv.org/abs/1603.00748); thesis Sec 3.3.1, Algorithm 2.
+
+    One gradient step (Algorithm 2): sample a minibatch, update the input normaliser with it (if
+    enabled), y = reward_scale * r + gamma * (1 - done) * V_target(x') under no_grad, minimise
+    MSE(Q(x, u), y) (Eq 3.15) with Adam and gradient-norm clipping, then the soft target update
+    theta_TAR <- tau * theta + (1 - tau) * theta_TAR after *every* gradient step (the thesis'
+    "(1 + tau)" in Algorithm 2 is a typo), copying the normaliser statistics too.
+
+    Defaults are chosen for a generic continuous-control task of a few 1e4 steps (they make
+    ``NAF("MlpPolicy", "Pendulum-v1")`` learn like SB3's TD3); the thesis' own values (Table 9.1:
+    lr 1e-3, gamma 0.99, tau 1e-3, OU noise of scale 1 and decay 0.01) come from ``selfconf.config.NAFCfg``.
+
+    Speed: one gradient step of a (256, 256) network costs well under a millisecond on one CPU core
+    when torch uses one thread; ``torch.set_num_threads(1)`` is the caller's business (several
+    threads are slower for networks this small and break run-to-run equality across machines).
+
+    :param policy: the policy model to use ("MlpPolicy" or ``NAFPolicy``)
+    :param env: the environment to learn from (if registered in Gym, can be str)
+    :param learning_rate: Adam learning rate eta, or a schedule of the remaining progress (1e-3:
+        Table 9.1, also SB3's TD3 default)
+    :param buffer_size: replay buffer capacity (1e6, as SB3)
+    :param learning_starts: uniformly random actions for this many steps before learning starts
+        (100, SB3's TD3 default). SB3 compares it with ``num_timesteps``, which ``learn()`` resets
+        unless ``reset_num_timesteps=False``: set it deliberately when continuing from a loaded buffer.
+    :param batch_size: minibatch size (128; NAF paper's 64 learns slower here)
+    :param tau: soft target update coefficient (0.005, SB3's TD3 default; the thesis' 1e-3 suits its
+        2e5-step trainings, but makes a 1.5e4-step run lag)
+    :param gamma: discount factor (0.99, Table 9.1)
+    :param train_freq: update the model every ``train_freq`` steps, or a tuple like ``(2, "episode")``
+        (1 step, as Algorithm 2)
+    :param gradient_steps: gradient steps per rollout (1 per environment step, as Algorithm 2;
+        -1: as many as environment steps in the rollout)
+    :param action_noise: exploration noise added to mu in the scaled action space. ``"default"``
+        builds ``DecayingOUNoise`` with Table 9.1's scale 1 and decay 0.01 and theta=0.15, sigma=0.2,
+        dt=1 (DDPG's OU values), seeded from ``seed``; ``None`` means no noise (SB3 semantics); any
+        ``ActionNoise`` is used as given. With several environments a ``DecayingOUNoise`` gets one
+        independent stream per environment (``DecayingOUNoise.vectorized``).
+    :param reward_scale: multiplies the reward in the target (1.0; the thesis task's rewards are
+        O(1e3) per step, use ~1e-3 there). Q and V are then in scaled reward units.
+    :param normalize_input: running mean/variance normalisation of the observations inside the
+        network, updated from every sampled minibatch (Algorithm 2's "normalize the mini batch")
+    :param max_grad_norm: gradient-norm clipping bound (10, SB3's DQN default)
+    :param loss: "mse" (Eq 3.15, default) or "smooth_l1" (Huber)
+    :param replay_buffer_class: replay buffer class (None: SB3's choice)
+    :param replay_buffer_kwargs: keyword arguments of the replay buffer
+    :param optimize_memory_usage: SB3's memory-efficient replay buffer variant
+    :param n_steps: n-step returns (SB3's ``NStepReplayBuffer``); 1 is Algorithm 2
+    :param policy_kwargs: arguments of ``NAFPolicy`` (net_arch, activation_fn, obs_clip, L bounds, ...)
+    :param stats_window_size: episodes averaged in the rollout logs
+    :param tensorboard_log: tensorboard log location (None: no tensorboard)
+    :param verbose: 0 none, 1 info, 2 debug
+    :param seed: seed of python, numpy, torch, the action space and the default noise
+    :param device: torch device ("cpu": these networks are too small to profit from a GPU)
+    :param _init_setup_model: build the networks at construction (SB3 protocol)
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {"MlpPolicy": MlpPolicy}
+    policy: NAFPolicy
+    q_net: NAFNetwork
+    q_net_target: NAFNetwork
+
+    def __init__(
+        self,
+        policy: str | type[NAFPolicy],
+        env: GymEnv | str,
+        learning_rate: float | Schedule = 1e-3,
+        buffer_size: int = 1_000_000,
+        learning_starts: int = 100,
+        batch_size: int = 128,
+        tau: float = 0.005,
+        gamma: float = 0.99,
+        train_freq: int | tuple[int, str] = 1,
+        gradient_steps: int = 1,
+        action_noise: ActionNoise | str | None = DEFAULT_NOISE,
+        reward_scale: float = 1.0,
+        normalize_input: bool = True,
+        max_grad_norm: float = 10.0,
+        loss: str = "mse",
+        replay_buffer_class: type[ReplayBuffer] | None = None,
+        replay_buffer_kwargs: dict[str, Any] | None = None,
+        optimize_memory_usage: bool = False,
+        n_steps: int = 1,
+        policy_kwargs: dict[str, Any] | None = None,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        verbose: int = 0,
+        seed: int | None = None,
+        device: th.device | str = "cpu",
+        _init_setup_model: bool = True,
+    ) -> None:
+        if isinstance(action_noise, str) and action_noise != DEFAULT_NOISE:
+            raise ValueError(f"action_noise must be an ActionNoise, None or {DEFAULT_NOISE!r} (got {action_noise!r})")
+        if loss not in ("mse", "smooth_l1"):
+            raise ValueError(f"loss must be 'mse' or 'smooth_l1' (got {loss!r})")
+        policy_kwargs = dict(policy_kwargs or {})
+        if policy_kwargs.setdefault("normalize_input", normalize_input) != normalize_input:
+            raise ValueError("normalize_input given twice with different values (argument and policy_kwargs)")
+        super().__init__(
+            policy,
+            env,
+            learning_rate,
+            buffer_size,
+            learning_starts,
+            batch_size,
+            tau,
+            gamma,
+            train_freq,
+            gradient_steps,
+            action_noise=None,
+            replay_buffer_class=replay_buffer_class,
+            replay_buffer_kwargs=replay_buffer_kwargs,
+            optimize_memory_usage=optimize_memory_usage,
+            n_steps=n_steps,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            verbose=verbose,
+            device=device,
+            seed=seed,
+            sde_support=False,
+            supported_action_spaces=(spaces.Box,),
+            support_multi_env=True,
+        )
+        # Resolved in _setup_model (the action space may be unknown yet when loading).
+        self.action_noise = action_noise  # type: ignore[assignment]
+        self.reward_scale = float(reward_scale)
+        self.normalize_input = bool(normalize_input)
+        self.max_grad_norm = float(max_grad_norm)
+        self.loss = loss
+        #: Mean loss of the last ``train()`` call (nan before any), for per-episode loss callbacks.
+        self.last_train_loss = float("nan")
+        if _init_setup_model:
+            self._setup_model()
+
+    def _setup_model(self) -> None:
+        super()._setup_model()
+        self._create_aliases()
+        if isinstance(self.action_noise, str):
+            dim = int(np.prod(self.action_space.shape))
+            self.action_noise = DecayingOUNoise.for_action_dim(
+                dim, sigma=0.2, theta=0.15, dt=1.0, scale=1.0, decay=0.01, seed=self.seed
+            )
+
+    def _create_aliases(self) -> None:
+        self.q_net = self.policy.q_net
+        self.q_net_target = self.policy.q_net_target
+        self._params = list(self.q_net.parameters())
+        self._target_params = list(self.q_net_target.parameters())
+
+    def _setup_learn(
+        self,
+        total_timesteps: int,
+        callback: MaybeCallback = None,
+        reset_num_timesteps: bool = True,
+        tb_log_name: str = "run",
+        progress_bar: bool = False,
+    ):
+        assert self.env is not None, "You must set the environment before calling learn()"
+        if self.env.num_envs > 1 and isinstance(self.action_noise, DecayingOUNoise):
+            self.action_noise = self.action_noise.vectorized(self.env.num_envs)
+        # SB3 resets the noise at the start of every learn(): that is no episode end, keep the decay count.
+        noises = self._decaying_noises()
+        episodes = [noise.episode for noise in noises]
+        out = super()._setup_learn(total_timesteps, callback, reset_num_timesteps, tb_log_name, progress_bar)
+        for noise, episode in zip(noises, episodes, strict=True):
+            noise.episode = episode
+        return out
+
+    def _decaying_noises(self) -> list[DecayingOUNoise]:
+        noise = self.action_noise
+        members = noise.noises if isinstance(noise, VectorizedActionNoise) else [noise]
+        return [m for m in members if isinstance(m, DecayingOUNoise)]
+
+    @th.no_grad()
+    def soft_update(self, tau: float | None = None) -> None:
+        """theta_TAR <- tau * theta + (1 - tau) * theta_TAR (Algorithm 2), normaliser statistics copied."""
+        tau = self.tau if tau is None else tau
+        for p, tp in zip(self._params, self._target_params, strict=True):
+            tp.lerp_(p, tau)
+        self.q_net_target.copy_normalizer_from(self.q_net)
+
+    def train(self, gradient_steps: int, batch_size: int = 128) -> None:
+        """``gradient_steps`` NAF updates (Algorithm 2's inner loop), each followed by the soft target update."""
+        self.policy.set_training_mode(True)
+        self._update_learning_rate(self.policy.optimizer)
+        loss_fn = F.mse_loss if self.loss == "mse" else F.smooth_l1_loss
+        flat = self.policy.flat_obs
+        losses = []
+        for _ in range(gradient_steps):
+            data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
+            obs, next_obs = flat(data.observations), flat(data.next_observations)
+            if self.normalize_input:
+                self.q_net.update_normalizer(obs)
+                self.q_net_target.copy_normalizer_from(self.q_net)
+            gamma = data.discounts if data.discounts is not None else self.gamma
+            with th.no_grad():
+                target = naf_td_target(data.rewards, data.dones, self.q_net_target.value(next_obs), gamma, self.reward_scale)
+            q = self.q_net.q_value(obs, data.actions)
+            loss = loss_fn(q, target)
+            self.policy.optimizer.zero_grad(set_to_none=True)
+            loss.backward()
+            th.nn.utils.clip_grad_norm_(self._params, self.max_grad_norm)
+            self.policy.optimizer.step()
+            self.soft_update()
+            losses.append(loss.detach())
+
+        self._n_updates += gradient_steps
+        if losses:
+            self.last_train_loss = float(th.stack(losses).mean())
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        self.logger.record("train/loss", self.last_train_loss)
+
+    def learn(
+        self: SelfNAF,
+        total_timesteps: int,
+        callback: MaybeCallback = None,
+        log_interval: int = 4,
+        tb_log_name: str = "NAF",
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+    ) -> SelfNAF:
+        return super().learn(
+            total_timesteps=total_timesteps,
+            callback=callback,
+            log_interval=log_interval,
+            tb_log_name=tb_log_name,
+            reset_num_timesteps=reset_num_timesteps,
+            progress_bar=progress_bar,
+        )
+
+    def _excluded_save_params(self) -> list[str]:
+        return [*super()._excluded_save_params(), "q_net", "q_net_target", "_params", "_target_params"]
+
+    def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
+        return ["policy", "policy.optimizer"], []
+
+
+__all__ = ["DEFAULT_NOISE", "NAF", "naf_td_target"]

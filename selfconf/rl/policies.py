@@ -1,0 +1,301 @@
+"""The NAF network (Eqs 3.18-3.22) and its stable-baselines3 policy.
+
+Q(x, u) = A(x, u) + V(x)                                   (3.18)
+A(x, u) = -1/2 (u - mu(x))^T P(x) (u - mu(x))              (3.19)
+        = -1/2 || L(x)^T (u - mu(x)) ||^2   (always <= 0)
+P(x)    = L(x) L(x)^T, L lower triangular, diagonal > 0    (3.20)  (a matrix product)
+argmax_u Q(x, u) = mu(x)                                   (3.21)-(3.22)
+
+Actions live in SB3's scaled action space [-1, 1] (mu = tanh(.)): the replay buffer stores scaled
+actions and ``BasePolicy.predict`` maps mu back to the environment's bounds (``squash_output=True``).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
+from torch import nn
+
+
+class NAFNetwork(nn.Module):
+    """Shared MLP trunk on the (optionally normalised) observation, with heads V, mu and L.
+
+    One linear layer on top of the trunk produces, in this order, V (1 value), the pre-tanh mu
+    (n values) and the n(n+1)/2 entries of L's lower triangle (row-major, ``torch.tril_indices``).
+    Diagonal entries of L are ``exp(clamp(z, log l_diag_min, log l_diag_max))`` (positive and
+    bounded, so P is positive definite and no exp overflows); off-diagonal entries are
+    ``clamp(z, -l_offdiag_max, l_offdiag_max)``.
+
+    Input normalisation (Algorithm 2, "normalize the mini batch"): the running mean and variance of
+    the observations are buffers (``obs_mean``, ``obs_var``, ``obs_count``; float64) of this module,
+    so they are saved with the ``state_dict`` and used identically at inference. They start at 0 / 1
+    and change only through :meth:`update_normalizer` (NAF.train calls it with every sampled
+    minibatch). The normalised input ``(x - mean) / sqrt(var + eps)`` is clamped to
+    ``[-obs_clip, obs_clip]``. With ``normalize_input=False`` the observation enters unchanged.
+
+    :param obs_dim: flat observation size
+    :param action_dim: action size n
+    :param net_arch: hidden layer widths of the trunk
+    :param activation_fn: activation of the trunk
+    :param normalize_input: normalise the observation with the running statistics
+    :param obs_clip: bound of the normalised observation
+    :param l_diag_min: lower bound of L's diagonal (P's eigenvalues are >= about its square)
+    :param l_diag_max: upper bound of L's diagonal
+    :param l_offdiag_max: bound of |L_ij|, i > j
+    :param norm_eps: added to the variance before the square root
+    """
+
+    def __init__(
+        self,
+        obs_dim: int,
+        action_dim: int,
+        net_arch: list[int] | tuple[int, ...] = (256, 256),
+        activation_fn: type[nn.Module] = nn.ReLU,
+        normalize_input: bool = True,
+        obs_clip: float = 5.0,
+        l_diag_min: float = 1e-3,
+        l_diag_max: float = 1e2,
+        l_offdiag_max: float = 1e2,
+        norm_eps: float = 1e-8,
+    ) -> None:
+        super().__init__()
+        if not 0 < l_diag_min < l_diag_max:
+            raise ValueError(f"need 0 < l_diag_min < l_diag_max (got {l_diag_min}, {l_diag_max})")
+        self.obs_dim = int(obs_dim)
+        self.action_dim = n = int(action_dim)
+        self.normalize_input = bool(normalize_input)
+        self.obs_clip = float(obs_clip)
+        self.log_l_diag_min = math.log(l_diag_min)
+        self.log_l_diag_max = math.log(l_diag_max)
+        self.l_offdiag_max = float(l_offdiag_max)
+        self.norm_eps = float(norm_eps)
+
+        layers: list[nn.Module] = []
+        last = self.obs_dim
+        for width in net_arch:
+            layers += [nn.Linear(last, int(width)), activation_fn()]
+            last = int(width)
+        self.trunk = nn.Sequential(*layers)
+        self.n_tril = n * (n + 1) // 2
+        self.head = nn.Linear(last, 1 + n + self.n_tril)
+
+        rows, cols = th.tril_indices(n, n)
+        self.register_buffer("tril_rows", rows, persistent=False)
+        self.register_buffer("tril_cols", cols, persistent=False)
+        self.register_buffer("tril_is_diag", rows == cols, persistent=False)
+        self.register_buffer("obs_mean", th.zeros(self.obs_dim, dtype=th.float64))
+        self.register_buffer("obs_var", th.ones(self.obs_dim, dtype=th.float64))
+        self.register_buffer("obs_count", th.zeros((), dtype=th.float64))
+
+    # ---------------------------------------------------------------- normalisation
+    def normalize(self, obs: th.Tensor) -> th.Tensor:
+        """The network's input: the clamped normalised observation (or ``obs`` when disabled)."""
+        if not self.normalize_input:
+            return obs
+        mean = self.obs_mean.to(obs.dtype)
+        std = th.sqrt(self.obs_var + self.norm_eps).to(obs.dtype)
+        return ((obs - mean) / std).clamp(-self.obs_clip, self.obs_clip)
+
+    @th.no_grad()
+    def update_normalizer(self, obs: th.Tensor) -> None:
+        """Merge a batch of observations into the running mean / variance (Chan et al. parallel update)."""
+        batch = obs.reshape(-1, self.obs_dim).to(th.float64)
+        b = batch.shape[0]
+        if b == 0:
+            return
+        b_mean = batch.mean(0)
+        b_var = batch.var(0, unbiased=False)
+        count = self.obs_count
+        total = count + b
+        delta = b_mean - self.obs_mean
+        self.obs_mean.add_(delta * (b / total))
+        m2 = self.obs_var * count + b_var * b + delta.square() * (count * b / total)
+        self.obs_var.copy_(m2 / total)
+        self.obs_count.copy_(total)
+
+    @th.no_grad()
+    def copy_normalizer_from(self, other: "NAFNetwork") -> None:
+        self.obs_mean.copy_(other.obs_mean)
+        self.obs_var.copy_(other.obs_var)
+        self.obs_count.copy_(other.obs_count)
+
+    # ---------------------------------------------------------------- heads
+    def _head(self, obs: th.Tensor) -> th.Tensor:
+        return self.head(self.trunk(self.normalize(obs)))
+
+    def l_from_entries(self, z: th.Tensor) -> th.Tensor:
+        """Lower-triangular L (B, n, n) from the n(n+1)/2 raw head outputs ``z`` (B, n(n+1)/2)."""
+        entries = th.where(
+            self.tril_is_diag,
+            th.exp(z.clamp(self.log_l_diag_min, self.log_l_diag_max)),
+            z.clamp(-self.l_offdiag_max, self.l_offdiag_max),
+        )
+        n = self.action_dim
+        l_mat = z.new_zeros(z.shape[0], n, n)
+        l_mat[:, self.tril_rows, self.tril_cols] = entries
+        return l_mat
+
+    def forward(self, obs: th.Tensor) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
+        """(V (B, 1), mu (B, n) in [-1, 1], L (B, n, n)) for flat float observations (B, obs_dim)."""
+        out = self._head(obs)
+        n = self.action_dim
+        v = out[:, :1]
+        mu = th.tanh(out[:, 1 : 1 + n])
+        return v, mu, self.l_from_entries(out[:, 1 + n :])
+
+    def value(self, obs: th.Tensor) -> th.Tensor:
+        """V(x) (B, 1): the maximum of Q over u (only the V head's row of the last layer is evaluated)."""
+        feats = self.trunk(self.normalize(obs))
+        return nn.functional.linear(feats, self.head.weight[:1], self.head.bias[:1])
+
+    def greedy_action(self, obs: th.Tensor) -> th.Tensor:
+        """mu(x) (B, n), the maximiser of Q (Eq 3.22), in the scaled action space."""
+        n = self.action_dim
+        feats = self.trunk(self.normalize(obs))
+        return th.tanh(nn.functional.linear(feats, self.head.weight[1 : 1 + n], self.head.bias[1 : 1 + n]))
+
+    def l_matrix(self, obs: th.Tensor) -> th.Tensor:
+        return self(obs)[2]
+
+    def p_matrix(self, obs: th.Tensor) -> th.Tensor:
+        """P(x) = L L^T (B, n, n), Eq 3.20."""
+        l_mat = self.l_matrix(obs)
+        return l_mat @ l_mat.transpose(-1, -2)
+
+    @staticmethod
+    def advantage_from(mu: th.Tensor, l_mat: th.Tensor, actions: th.Tensor) -> th.Tensor:
+        """A = -1/2 ||L^T (u - mu)||^2 (B, 1), Eq 3.19 written with P = L L^T."""
+        d = actions - mu
+        lt_d = (d.unsqueeze(1) @ l_mat).squeeze(1)  # row i: d_i^T L_i = (L_i^T d_i)^T
+        return -0.5 * lt_d.square().sum(-1, keepdim=True)
+
+    def advantage(self, obs: th.Tensor, actions: th.Tensor) -> th.Tensor:
+        _, mu, l_mat = self(obs)
+        return self.advantage_from(mu, l_mat, actions)
+
+    def q_value(self, obs: th.Tensor, actions: th.Tensor) -> th.Tensor:
+        """Q(x, u) = A(x, u) + V(x) (B, 1), Eq 3.18."""
+        v, mu, l_mat = self(obs)
+        return v + self.advantage_from(mu, l_mat, actions)
+
+
+class NAFPolicy(BasePolicy):
+    """SB3 policy holding the online network ``q_net`` and its target ``q_net_target``.
+
+    The action is mu(x) (Eq 3.22); exploration noise is added by the algorithm, so ``deterministic``
+    changes nothing here. Box observation and action spaces only (observations are flattened).
+
+    :param observation_space: observation space (Box)
+    :param action_space: action space (Box)
+    :param lr_schedule: learning-rate schedule; the optimiser starts at ``lr_schedule(1)``
+    :param net_arch: hidden widths of the trunk (default [256, 256])
+    :param activation_fn: trunk activation (default ReLU)
+    :param normalize_input: running input normalisation inside the network (see ``NAFNetwork``)
+    :param obs_clip: bound of the normalised input
+    :param l_diag_min: lower bound of L's diagonal
+    :param l_diag_max: upper bound of L's diagonal
+    :param l_offdiag_max: bound of L's off-diagonal entries
+    :param optimizer_class: optimiser (Adam; Algorithm 2 leaves the gradient method open)
+    :param optimizer_kwargs: extra optimiser arguments besides the learning rate (Adam gets
+        ``fused=True`` unless ``fused`` or ``foreach`` is given)
+    :param normalize_images: unused (kept for SB3's constructor protocol)
+    """
+
+    q_net: NAFNetwork
+    q_net_target: NAFNetwork
+
+    def __init__(
+        self,
+        observation_space: spaces.Space,
+        action_space: spaces.Space,
+        lr_schedule: Schedule,
+        net_arch: list[int] | None = None,
+        activation_fn: type[nn.Module] = nn.ReLU,
+        normalize_input: bool = True,
+        obs_clip: float = 5.0,
+        l_diag_min: float = 1e-3,
+        l_diag_max: float = 1e2,
+        l_offdiag_max: float = 1e2,
+        optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
+        optimizer_kwargs: dict[str, Any] | None = None,
+        normalize_images: bool = True,
+    ) -> None:
+        if not isinstance(observation_space, spaces.Box) or not isinstance(action_space, spaces.Box):
+            raise TypeError("NAFPolicy needs Box observation and action spaces")
+        super().__init__(
+            observation_space,
+            action_space,
+            optimizer_class=optimizer_class,
+            optimizer_kwargs=optimizer_kwargs,
+            normalize_images=normalize_images,
+            squash_output=True,
+        )
+        self.net_arch = list(net_arch) if net_arch is not None else [256, 256]
+        self.activation_fn = activation_fn
+        self.net_kwargs = dict(
+            obs_dim=int(math.prod(observation_space.shape)),
+            action_dim=int(math.prod(action_space.shape)),
+            net_arch=self.net_arch,
+            activation_fn=activation_fn,
+            normalize_input=normalize_input,
+            obs_clip=obs_clip,
+            l_diag_min=l_diag_min,
+            l_diag_max=l_diag_max,
+            l_offdiag_max=l_offdiag_max,
+        )
+        self._build(lr_schedule)
+
+    def _build(self, lr_schedule: Schedule) -> None:
+        self.q_net = NAFNetwork(**self.net_kwargs)
+        self.q_net_target = NAFNetwork(**self.net_kwargs)
+        self.q_net_target.load_state_dict(self.q_net.state_dict())
+        self.q_net_target.train(False)
+        for p in self.q_net_target.parameters():
+            p.requires_grad_(False)
+        kwargs = dict(self.optimizer_kwargs)
+        if self.optimizer_class is th.optim.Adam and not {"fused", "foreach"} & kwargs.keys():
+            kwargs["fused"] = True  # one kernel instead of a python loop over the tensors (measured faster on CPU)
+        self.optimizer = self.optimizer_class(self.q_net.parameters(), lr=lr_schedule(1), **kwargs)
+
+    def flat_obs(self, obs: PyTorchObs) -> th.Tensor:
+        """Observations (B, *obs_shape) of any dtype -> float32 (B, obs_dim)."""
+        assert isinstance(obs, th.Tensor)
+        return obs.reshape(obs.shape[0], -1).float()
+
+    def forward(self, obs: PyTorchObs, deterministic: bool = True) -> th.Tensor:
+        return self._predict(obs, deterministic=deterministic)
+
+    def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
+        return self.q_net.greedy_action(self.flat_obs(observation))
+
+    def set_training_mode(self, mode: bool) -> None:
+        """Train/eval mode of the online network; the target network stays in eval mode."""
+        self.q_net.train(mode)
+        self.training = mode
+
+    def _get_constructor_parameters(self) -> dict[str, Any]:
+        data = super()._get_constructor_parameters()
+        kw = self.net_kwargs
+        data.update(
+            dict(
+                lr_schedule=self._dummy_schedule,
+                net_arch=self.net_arch,
+                activation_fn=self.activation_fn,
+                normalize_input=kw["normalize_input"],
+                obs_clip=kw["obs_clip"],
+                l_diag_min=kw["l_diag_min"],
+                l_diag_max=kw["l_diag_max"],
+                l_offdiag_max=kw["l_offdiag_max"],
+                optimizer_class=self.optimizer_class,
+                optimizer_kwargs=self.optimizer_kwargs,
+            )
+        )
+        return data
+
+
+MlpPolicy = NAFPolicy
