@@ -1,0 +1,302 @@
+"""The collision-avoidance task of Chapter 9 as a dm_control suite-style environment.
+
+* Observation, exactly the state (9.4), an ``OrderedDict`` in this order: ``q`` (6, rad),
+  ``qdot`` (6, rad/s), ``p_e`` (3, m), ``p_target`` (3, m), ``p_obstacle`` (3, m),
+  ``obstacle_speed`` (1, m/s, |p_o dot|, 0 while stopped): 22 values, world frame.
+* Action, the input (9.5): six joint-velocity references qdot*, rad/s, bounded by the joint
+  velocity limits of :mod:`selfconf.robots.comau_smart3`. An action that is not finite or is out
+  of bounds raises ``ValueError`` naming the joint and the bound: it is never clipped.
+* Each control step (``EnvCfg.control_dt`` = 50 ms) runs ``control_dt / physics_dt`` physics
+  steps of the stiff velocity loop ("near-perfect tracking", Sec 9.2.2).
+* Reward (9.6)-(9.10) through :func:`selfconf.envs.reward.reward` with d = |p_e - p*|, u = the
+  action and d_O = the minimum distance between the robot's collision capsules and the obstacle
+  sphere (``mujoco.mj_geomDistance``, capped at :data:`DISTANCE_CAP`); a collision is d_O <= 0.
+  The per-step quantities are in :attr:`CollisionAvoidance.last_info`.
+* Cases (Sec 9.4, :class:`~selfconf.config.TaskCfg`): target ``fixed`` (line centre, 0.60 m from
+  the home end-effector) or ``random`` (uniform over the line surface, per episode); obstacle
+  ``deterministic`` (back and forth at 0.2 m/s, starting at the -y end moving to +y) or
+  ``random`` (start uniform on the path with a random direction (ours), then at each control step
+  it stops with probability ``p_stop`` for a uniform number of steps in ``stop_steps``, or else
+  reverses with probability ``p_reverse``; it bounces at the path ends in both modes);
+  ``random_init``: q0 uniform over each joint's range (otherwise q0 = home, q = 0). qdot0 = 0.
+* An episode is ``EnvCfg.n_steps`` (360) control steps; the end is a time limit (dm_env
+  truncation, discount 1), never a termination.
+
+Randomness comes only from the task's ``random`` (a ``numpy.random.Generator`` seeded from the
+``seed`` argument), drawn in a fixed order at each reset (target, q0, obstacle) and, for the random
+obstacle, once per control step.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+
+import mujoco
+import numpy as np
+from dm_control import mujoco as dm_mujoco
+from dm_control.rl import control
+from dm_control.suite import base
+from dm_env import specs
+
+from selfconf.config import EnvCfg, RewardCfg, SceneCfg, TaskCfg
+from selfconf.envs import reward as reward_mod
+from selfconf.robots import comau_smart3 as robot
+
+#: Observation keys of (9.4), in order, with their sizes.
+OBSERVATION_KEYS = ("q", "qdot", "p_e", "p_target", "p_obstacle", "obstacle_speed")
+OBSERVATION_SIZES = (6, 6, 3, 3, 3, 1)
+#: ``mj_geomDistance`` reports at most this distance, m (far beyond the scene; R_O ~ 1e-10 there).
+DISTANCE_CAP = 10.0
+#: The per-step quantities kept in ``last_info`` (the training code logs them).
+INFO_KEYS = ("d_target", "d_obstacle", "collision", "R_T", "R_A", "R_O", "reward")
+
+#: The thesis cases of Sec 9.4 (``params.yaml`` ch9.cases holds the same).
+CASES = {
+    "case1": TaskCfg(target="fixed", obstacle="deterministic"),
+    "case2": TaskCfg(target="fixed", obstacle="random"),
+    "case3": TaskCfg(target="random", obstacle="deterministic"),
+    "case4": TaskCfg(target="random", obstacle="random"),
+}
+
+
+class Physics(dm_mujoco.Physics):
+    """The scene's MuJoCo physics with the geometric queries of the task (no reward logic)."""
+
+    def _reload_from_data(self, data):
+        super()._reload_from_data(data)
+        m = self.model.ptr
+        self._m, self._d = m, self.data.ptr
+        self._ee = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, robot.EE_SITE)
+        self._obstacle_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, robot.OBSTACLE_GEOM)
+        self._obstacle_mocap = m.body_mocapid[
+            mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, robot.OBSTACLE_BODY)]
+        self._target_mocap = m.body_mocapid[
+            mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, robot.TARGET_BODY)]
+        self._robot_geoms = tuple(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, g)
+                                  for g in robot.COLLISION_GEOMS)
+
+    def ee_position(self) -> np.ndarray:
+        """p_e, the tool-tip site position, m (a view into mjData)."""
+        return self._d.site_xpos[self._ee]
+
+    def target_position(self) -> np.ndarray:
+        """p*, m (a view into mjData.mocap_pos)."""
+        return self._d.mocap_pos[self._target_mocap]
+
+    def obstacle_position(self) -> np.ndarray:
+        """p_o, the sphere centre, m (a view into mjData.mocap_pos)."""
+        return self._d.mocap_pos[self._obstacle_mocap]
+
+    def set_target_position(self, p) -> None:
+        self._d.mocap_pos[self._target_mocap] = p
+
+    def set_obstacle_position(self, p) -> None:
+        self._d.mocap_pos[self._obstacle_mocap] = p
+
+    def obstacle_distances(self, distmax: float = DISTANCE_CAP) -> np.ndarray:
+        """Signed distance of each robot collision geom to the obstacle sphere, m (<0: overlap).
+
+        Uses the geom poses of the last kinematics pass (``Physics.step`` ends with one).
+        """
+        m, d, o = self._m, self._d, self._obstacle_geom
+        return np.array([mujoco.mj_geomDistance(m, d, g, o, distmax, None) for g in self._robot_geoms])
+
+    def obstacle_distance(self, distmax: float = DISTANCE_CAP) -> float:
+        """d_O of (9.9): minimum distance between the robot's structure and the obstacle, m."""
+        m, d, o = self._m, self._d, self._obstacle_geom
+        best = distmax
+        for g in self._robot_geoms:
+            dist = mujoco.mj_geomDistance(m, d, g, o, distmax, None)
+            if dist < best:
+                best = dist
+        return best
+
+
+class CollisionAvoidance(base.Task):
+    """One case of Sec 9.4: reach the target with the tool tip, keep the arm off the obstacle."""
+
+    def __init__(self, task: TaskCfg, scene: SceneCfg, env: EnvCfg, reward: RewardCfg,
+                 random: int | np.random.Generator | None = None):
+        super().__init__(random=0)  # dm_control's RandomState is replaced by a Generator below
+        self.reseed(random)
+        self.cfg, self.scene, self.env, self.reward_cfg = task, scene, env, reward
+        lim = robot.joint_limits()
+        self._q_lo, self._q_hi = lim[:, 0].copy(), lim[:, 1].copy()
+        self._v_max = robot.velocity_limits()
+        self._v_lo = -self._v_max
+        self._path_lo, self._path_hi = -0.5 * scene.path_length, 0.5 * scene.path_length
+        self._obstacle_step = scene.obstacle_speed * env.control_dt
+        mot = scene.obstacle_motion
+        if task.obstacle == "random" and mot.p_stop + mot.p_reverse > 1.0:
+            raise ValueError(f"obstacle_motion: p_stop + p_reverse = {mot.p_stop + mot.p_reverse} > 1")
+        self._p_stop, self._p_stop_or_reverse = mot.p_stop, mot.p_stop + mot.p_reverse
+        self._stop_lo, self._stop_hi = mot.stop_steps
+        if self._stop_lo > self._stop_hi:
+            raise ValueError(f"obstacle_motion.stop_steps must be (min, max), got {mot.stop_steps}")
+        self._random_obstacle = task.obstacle == "random"
+        self._obs_pos = np.array([scene.path_x, self._path_lo, scene.path_z])
+        self._obs_dir = 1.0
+        self._obs_speed = 0.0
+        self._stop_left = 0
+        self._action = np.zeros(len(robot.JOINT_NAMES))
+        self._reward = 0.0
+        self.last_info: dict = {}
+
+    # -- randomness ---------------------------------------------------------------------------
+    @property
+    def random(self) -> np.random.Generator:
+        """The task's only source of randomness."""
+        return self._random
+
+    def reseed(self, seed: int | np.random.Generator | None) -> None:
+        """Replace the generator (``numpy.random.default_rng(seed)``, or the Generator given)."""
+        self._random = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+
+    # -- spec -----------------------------------------------------------------------------------
+    def action_spec(self, physics):
+        return specs.BoundedArray(shape=(len(robot.JOINT_NAMES),), dtype=np.float64,
+                                  minimum=self._v_lo, maximum=self._v_max,
+                                  name="qdot_ref[" + ",".join(robot.JOINT_NAMES) + "]")
+
+    def observation_spec(self, physics):
+        return OrderedDict((k, specs.Array((n,), np.float64, name=k))
+                           for k, n in zip(OBSERVATION_KEYS, OBSERVATION_SIZES))
+
+    # -- episode --------------------------------------------------------------------------------
+    def sample_target(self) -> np.ndarray:
+        s = self.scene
+        if self.cfg.target == "fixed":
+            return robot.line_centre(s)
+        x = s.line_x + s.line_depth * (self._random.random() - 0.5)
+        y = s.line_width * (self._random.random() - 0.5)
+        return np.array([x, y, s.line_height])
+
+    def initialize_episode(self, physics):
+        target = self.sample_target()
+        if self.cfg.random_init:
+            q0 = self._random.uniform(self._q_lo, self._q_hi)
+        else:
+            q0 = robot.home_qpos()
+        if self._random_obstacle:
+            y0 = self._random.uniform(self._path_lo, self._path_hi)
+            self._obs_dir = 1.0 if self._random.random() < 0.5 else -1.0
+        else:
+            y0, self._obs_dir = self._path_lo, 1.0
+        d = physics.data
+        d.qpos[:] = q0
+        d.qvel[:] = 0.0
+        d.ctrl[:] = 0.0
+        d.act[:] = 0.0
+        self._obs_pos[1] = y0
+        self._obs_speed = 0.0
+        self._stop_left = 0
+        physics.set_target_position(target)
+        physics.set_obstacle_position(self._obs_pos)
+        self._action[:] = 0.0
+        self._reward = 0.0
+        self.last_info = {}
+
+    def _check_action(self, a: np.ndarray) -> None:
+        if a.shape != self._v_max.shape:
+            raise ValueError(f"action must have shape {self._v_max.shape} (joint velocity references "
+                             f"of {', '.join(robot.JOINT_NAMES)}), got {a.shape}")
+        if not (np.all(a >= self._v_lo) and np.all(a <= self._v_max)):  # False for NaN too
+            for i, (v, hi) in enumerate(zip(a, self._v_max)):
+                if not (-hi <= v <= hi):
+                    raise ValueError(
+                        f"action[{i}] = {v!r} rad/s for joint {robot.JOINT_NAMES[i]} is outside its "
+                        f"velocity limit [-{hi:.6g}, {hi:.6g}] rad/s (actions are never clipped)")
+
+    def _advance_obstacle(self) -> None:
+        if self._random_obstacle and self._stop_left == 0:
+            u = self._random.random()
+            if u < self._p_stop:
+                self._stop_left = int(self._random.integers(self._stop_lo, self._stop_hi, endpoint=True))
+            elif u < self._p_stop_or_reverse:
+                self._obs_dir = -self._obs_dir
+        if self._stop_left > 0:
+            self._stop_left -= 1
+            self._obs_speed = 0.0
+            return
+        y = self._obs_pos[1] + self._obs_dir * self._obstacle_step
+        if y > self._path_hi:
+            y, self._obs_dir = 2.0 * self._path_hi - y, -1.0
+        elif y < self._path_lo:
+            y, self._obs_dir = 2.0 * self._path_lo - y, 1.0
+        self._obs_pos[1] = y
+        self._obs_speed = self.scene.obstacle_speed
+
+    def before_step(self, action, physics):
+        a = np.asarray(action, dtype=np.float64)
+        self._check_action(a)
+        self._action[:] = a
+        physics.data.ctrl[:] = a
+        # The obstacle is kinematic: place it where it is at the end of this control step, so the
+        # kinematics pass that ends Physics.step sees robot and obstacle at the same instant.
+        self._advance_obstacle()
+        physics.set_obstacle_position(self._obs_pos)
+
+    def after_step(self, physics):
+        d_target = float(np.linalg.norm(physics.ee_position() - physics.target_position()))
+        d_obstacle = physics.obstacle_distance()
+        cfg = self.reward_cfg
+        r_t, r_a, r_o = reward_mod.reward_terms(d_target, self._action, d_obstacle, cfg)
+        self._reward = float(reward_mod.reward(d_target, self._action, d_obstacle, cfg))
+        self.last_info = {"d_target": d_target, "d_obstacle": d_obstacle,
+                          "collision": bool(d_obstacle <= 0.0), "R_T": float(r_t), "R_A": float(r_a),
+                          "R_O": float(r_o), "reward": self._reward}
+
+    def get_observation(self, physics):
+        d = physics.data
+        obs = OrderedDict()
+        obs["q"] = d.qpos.copy()
+        obs["qdot"] = d.qvel.copy()
+        obs["p_e"] = physics.ee_position().copy()
+        obs["p_target"] = physics.target_position().copy()
+        obs["p_obstacle"] = physics.obstacle_position().copy()
+        obs["obstacle_speed"] = np.array([self._obs_speed])
+        return obs
+
+    def get_reward(self, physics):
+        return self._reward
+
+
+def make_env(task: TaskCfg, scene: SceneCfg = SceneCfg(), env: EnvCfg = EnvCfg(),
+             reward: RewardCfg = RewardCfg(), seed: int | None = 0) -> control.Environment:
+    """The dm_control environment of one case: ``EnvCfg.n_steps`` control steps per episode."""
+    physics = Physics.from_xml_string(robot.build_mjcf(scene, env))
+    n_sub = int(round(env.control_dt / env.physics_dt))
+    ca = CollisionAvoidance(task, scene, env, reward, random=seed)
+    # dm_control ends the episode once step_count >= time_limit / control_timestep; the half step
+    # keeps float rounding from moving the end to step n_steps + 1.
+    time_limit = (env.n_steps - 0.5) * physics.timestep() * n_sub
+    return control.Environment(physics, ca, time_limit=time_limit, n_sub_steps=n_sub)
+
+
+def _case(name: str, seed, scene, env, reward, random_init):
+    task = CASES[name].model_copy(update={"random_init": random_init})
+    return make_env(task, scene, env, reward, seed)
+
+
+def case1(seed: int | None = 0, scene: SceneCfg = SceneCfg(), env: EnvCfg = EnvCfg(),
+          reward: RewardCfg = RewardCfg(), random_init: bool = False) -> control.Environment:
+    """Case 1: fixed target, obstacle back and forth."""
+    return _case("case1", seed, scene, env, reward, random_init)
+
+
+def case2(seed: int | None = 0, scene: SceneCfg = SceneCfg(), env: EnvCfg = EnvCfg(),
+          reward: RewardCfg = RewardCfg(), random_init: bool = False) -> control.Environment:
+    """Case 2: fixed target, randomly moving obstacle (``random_init``: Sec 9.4's variant)."""
+    return _case("case2", seed, scene, env, reward, random_init)
+
+
+def case3(seed: int | None = 0, scene: SceneCfg = SceneCfg(), env: EnvCfg = EnvCfg(),
+          reward: RewardCfg = RewardCfg(), random_init: bool = False) -> control.Environment:
+    """Case 3: random target, obstacle back and forth."""
+    return _case("case3", seed, scene, env, reward, random_init)
+
+
+def case4(seed: int | None = 0, scene: SceneCfg = SceneCfg(), env: EnvCfg = EnvCfg(),
+          reward: RewardCfg = RewardCfg(), random_init: bool = False) -> control.Environment:
+    """Case 4: random target, randomly moving obstacle (``random_init``: Sec 9.4's variant)."""
+    return _case("case4", seed, scene, env, reward, random_init)
