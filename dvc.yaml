@@ -157,6 +157,120 @@ stages:
       - ${metrics_dir}/ch5_sensitivity.json:
           cache: false
 
+  ch9_reward_surfaces:
+    cmd: python pipeline/ch9_reward_surfaces.py
+    deps:
+      - pipeline/ch9_reward_surfaces.py
+      - selfconf/envs/reward.py
+      - selfconf/report/figures_ch9.py
+      - selfconf/report/plotting.py
+      - selfconf/config.py
+    params:
+      - ch9.reward
+      - ch9.scene.obstacle_radius
+    outs:
+      - ${figures_dir}/fig_9_1.png:
+          cache: false
+      - ${figures_dir}/fig_9_2.png:
+          cache: false
+
+  ch9_train:
+    matrix:
+      case: [case1, case2, case3, case4, case2_random_init, case4_random_init]
+      seed: ${ch9.seeds}
+    cmd: python pipeline/ch9_train.py --case ${item.case} --seed ${item.seed}
+    deps:
+      - pipeline/ch9_train.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/training.py
+      - selfconf/envs
+      - selfconf/robots/comau_smart3.py
+      - selfconf/config.py
+      - selfconf/io.py
+    params:
+      - ch9.episodes
+      - ch9.checkpoint_case
+      - ch9.reward
+      - ch9.scene
+      - ch9.env
+      - ch9.naf
+      - ch9.eval.checkpoint_every
+      - ch9.cases.${item.case}
+    outs:
+      - ${data_dir}/ch9/train/${item.case}_s${item.seed}
+      - ${data_dir}/ch9/models/${item.case}_s${item.seed}
+
+  ch9_eval:
+    matrix:
+      case: [case1, case2, case3, case4, case2_random_init, case4_random_init]
+      seed: ${ch9.seeds}
+    cmd: python pipeline/ch9_eval.py --case ${item.case} --seed ${item.seed}
+    deps:
+      - pipeline/ch9_eval.py
+      - ${data_dir}/ch9/train/${item.case}_s${item.seed}
+      - selfconf/rl/evaluation.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/training.py
+      - selfconf/envs
+      - selfconf/robots/comau_smart3.py
+      - selfconf/config.py
+      - selfconf/io.py
+    params:
+      - ch9.eval.n_sims
+      - ch9.eval.seed_offset
+    outs:
+      - ${data_dir}/ch9/eval/${item.case}_s${item.seed}.json
+      - ${data_dir}/ch9/eval/${item.case}_s${item.seed}.npz
+
+  ch9_summary:
+    cmd: python pipeline/ch9_summary.py
+    deps:
+      - pipeline/ch9_summary.py
+      - ${data_dir}/ch9/train
+      - ${data_dir}/ch9/eval
+      - selfconf/report/summary_ch9.py
+      - selfconf/report/figures_ch9.py
+      - selfconf/report/stats.py
+      - selfconf/report/plotting.py
+      - selfconf/config.py
+      - selfconf/io.py
+    params:
+      - ch9
+    metrics:
+      - ${metrics_dir}/ch9.json:
+          cache: false
+    outs:
+      - ${figures_dir}/fig_9_4.png:
+          cache: false
+      - ${figures_dir}/fig_9_5.png:
+          cache: false
+      - ${figures_dir}/fig_9_6.png:
+          cache: false
+      - ${figures_dir}/fig_9_7.png:
+          cache: false
+      - ${figures_dir}/fig_9_8.png:
+          cache: false
+      - ${figures_dir}/fig_9_9.png:
+          cache: false
+
+  ch9_render:
+    cmd: python pipeline/ch9_render.py --case ${ch9.checkpoint_case} --seed ${ch9.seeds[0]}
+    deps:
+      - pipeline/ch9_render.py
+      - ${data_dir}/ch9/train/${ch9.checkpoint_case}_s${ch9.seeds[0]}
+      - selfconf/rl/training.py
+      - selfconf/envs
+      - selfconf/robots/comau_smart3.py
+      - selfconf/report/figures_ch9.py
+    params:
+      - ch9.eval.seed_offset
+    outs:
+      - ${figures_dir}/fig_9_10.png:
+          cache: false
+
   report:
     cmd: python pipeline/report.py
     deps:
@@ -173,6 +287,7 @@ stages:
       - ${metrics_dir}/ch5_profiles.json
       - ${metrics_dir}/ch5_adrc.json
       - ${metrics_dir}/ch5_sensitivity.json
+      - ${metrics_dir}/ch9.json
     params:
       - report
       - metrics_dir

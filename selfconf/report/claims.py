@@ -92,3 +92,29 @@ def load_evaluators() -> None:
     for mod in pkgutil.iter_modules(pkg.__path__):
         if mod.name.startswith("verdicts_"):
             importlib.import_module(f"selfconf.report.{mod.name}")
+
+
+def fmt(x: float | None) -> str:
+    """Reproduced values: 4 significant digits; ``None`` -> '–'."""
+    return "–" if x is None else f"{x:.4g}"
+
+
+def pct(r: float) -> str:
+    """A relative difference as a signed percentage with 1 decimal."""
+    return f"{100.0 * r:+.1f}%"
+
+
+def grade(held: int, total: int) -> str:
+    """all -> reproduced, some -> partly reproduced, none -> not reproduced."""
+    if held == total:
+        return "reproduced"
+    return "partly reproduced" if held > 0 else "not reproduced"
+
+
+def checks_result(checks: list[tuple[str, bool]], shown: str) -> ClaimResult:
+    held = [name for name, ok in checks if ok]
+    failed = [name for name, ok in checks if not ok]
+    why = "held: " + (", ".join(held) or "none")
+    if failed:
+        why += "; failed: " + ", ".join(failed)
+    return ClaimResult(shown, grade(len(held), len(checks)), why)

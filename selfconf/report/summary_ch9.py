@@ -101,6 +101,15 @@ def checkpoint_metrics(runs: list[dict]) -> dict:
     return out
 
 
+def naf_properties_summary(runs: dict[str, list[dict]]) -> dict:
+    """The worst case of each Eq (3.18)-(3.22) check over every trained network (C3.naf)."""
+    props = [r["eval"]["naf_properties"] for rs in runs.values() for r in rs]
+    return {"networks": len(props), "observations": props[0]["observations"] if props else 0,
+            "min_eig_P": min(p["min_eig_P"] for p in props), "max_A": max(p["max_A"] for p in props),
+            "max_grad_at_mu": max(p["max_grad_at_mu"] for p in props),
+            "max_q_minus_v_at_mu": max(p["max_q_minus_v_at_mu"] for p in props)}
+
+
 def summary(cfg: Ch9Cfg, data_dir) -> tuple[dict, dict]:
     """(metrics for ``metrics/ch9.json``, the loaded runs for the figures)."""
     runs = load_runs(cfg, data_dir)
@@ -110,5 +119,6 @@ def summary(cfg: Ch9Cfg, data_dir) -> tuple[dict, dict]:
         "n_sims": cfg.eval.n_sims,
         "cases": {case: case_metrics(r, cfg) for case, r in runs.items()},
         "checkpoints": checkpoint_metrics(runs[cfg.checkpoint_case]),
+        "naf_properties": naf_properties_summary(runs),
     }
     return metrics, runs

@@ -19,6 +19,7 @@ from typing import Callable
 import yaml
 
 from selfconf.config import ReportCfg
+from selfconf.report import verdicts_ch9
 from selfconf.report.claims import VERDICTS, ClaimResult, Metrics, MissingMetrics, evaluate, load_evaluators, rel_diff
 
 DEFAULT_DEVIATIONS = "data/reference/deviations.yaml"
@@ -190,6 +191,8 @@ TABLE_SECTIONS: list[TableSection] = [
     ("table_5_4", "ch5_comau", lambda m: m["ex1"], joint_table),
     ("table_5_5", "ch5_profiles", lambda m: m, profiles_table),
     ("table_5_6", "ch5_adrc", lambda m: m["ex1"], joint_table),
+    ("table_9_1", "ch9", lambda m: m, verdicts_ch9.table_9_1),
+    ("table_9_2", "ch9", lambda m: m, verdicts_ch9.table_9_2),
 ]
 
 

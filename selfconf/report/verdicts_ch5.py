@@ -15,7 +15,7 @@ file raises :class:`~selfconf.report.claims.MissingMetrics` (-> ``not yet run``)
 
 from __future__ import annotations
 
-from selfconf.report.claims import ClaimResult, Metrics, claim, rel_diff
+from selfconf.report.claims import ClaimResult, Metrics, checks_result, claim, fmt, grade, pct, rel_diff
 
 STRUCTURES = ("sw", "dec", "cen")
 QUANTITIES = ("e_rms", "tau_rms", "eta1_rms", "eta2_rms")
@@ -32,34 +32,8 @@ COMPARABLE_FACTOR = 3.0
 THESIS_E1_ISM, THESIS_E1_ADRC = 0.0177, 0.0182
 
 
-def fmt(x: float | None) -> str:
-    """Reproduced values: 4 significant digits; ``None`` -> '–'."""
-    return "–" if x is None else f"{x:.4g}"
-
-
-def pct(r: float) -> str:
-    """A relative difference as a signed percentage with 1 decimal."""
-    return f"{100.0 * r:+.1f}%"
-
-
 def _n_switches(times: list) -> str:
     return f"{len(times)} switch" + ("" if len(times) == 1 else "es")
-
-
-def _grade(held: int, total: int) -> str:
-    """all -> reproduced, some -> partly reproduced, none -> not reproduced."""
-    if held == total:
-        return "reproduced"
-    return "partly reproduced" if held > 0 else "not reproduced"
-
-
-def _checks_result(checks: list[tuple[str, bool]], shown: str) -> ClaimResult:
-    held = [name for name, ok in checks if ok]
-    failed = [name for name, ok in checks if not ok]
-    why = "held: " + (", ".join(held) or "none")
-    if failed:
-        why += "; failed: " + ", ".join(failed)
-    return ClaimResult(shown, _grade(len(held), len(checks)), why)
 
 
 # --------------------------------------------------------------------------------------------
@@ -89,7 +63,7 @@ def c5_4(metrics: Metrics, spec: dict) -> ClaimResult:
         why += f"; outside: {', '.join(outside)}"
     if others:
         why += "; largest differences elsewhere: " + ", ".join(text for _, text in others[:3])
-    return ClaimResult(shown, _grade(len(within), len(STRUCTURES)), why)
+    return ClaimResult(shown, grade(len(within), len(STRUCTURES)), why)
 
 
 @claim("C5.5")
@@ -136,7 +110,7 @@ def c5_6(metrics: Metrics, spec: dict) -> ClaimResult:
               (f"comparable (within a factor {COMPARABLE_FACTOR:g})", comparable)]
     shown = (f"switched joint-1 e_RMS: ISM {fmt(ism)}, ADRC {fmt(adrc)} "
              f"(thesis {THESIS_E1_ISM:g}, {THESIS_E1_ADRC:g})")
-    return _checks_result(checks, shown)
+    return checks_result(checks, shown)
 
 
 @claim("C5.vga")
@@ -160,7 +134,7 @@ def c5_vga(metrics: Metrics, spec: dict) -> ClaimResult:
     first = f"{times[0]:.4g} s" if times else "none"
     shown = (f"sigma0 {run['sigma0']}, {_n_switches(times)} (first at {first}), "
              f"final |e| {', '.join(fmt(e) for e in run['final_abs_error'])} rad")
-    return _checks_result(checks, shown)
+    return checks_result(checks, shown)
 
 
 @claim("C5.switch")
@@ -178,7 +152,7 @@ def c5_switch(metrics: Metrics, spec: dict) -> ClaimResult:
     first = f"first at {r1['switch_times'][0]:.4g} s" if r1["switch_times"] else "none"
     shown = (f"ex1: sigma0 {r1['sigma0']}, {_n_switches(r1['switch_times'])} ({first}); "
              f"ex2: sigma0 {r2['sigma0']}, {_n_switches(r2['switch_times'])}")
-    res = _checks_result(checks, shown)
+    res = checks_result(checks, shown)
     if r2["switch_times"]:
         t2, tinv = r2["switch_times"][0], ex2["t_inversion"]
         side = "after" if t2 >= tinv else "before"

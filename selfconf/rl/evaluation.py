@@ -22,13 +22,14 @@ def rollouts(predict: Callable[[np.ndarray], np.ndarray], make_env: Callable[[in
 
     Returns per simulation: ``reward`` (total), ``rms_dt`` (RMS of the end-effector to target
     distance d_t over the episode, m), ``collisions`` (steps with d_O <= 0), ``min_d_obstacle`` (m);
-    with ``trace`` also ``d_target`` and ``d_obstacle`` per step, shape (n_sims, n_steps).
+    with ``trace`` also ``d_target`` and ``d_obstacle`` per step, shape (n_sims, n_steps), and the
+    observations the policy acted on, shape (n_sims, n_steps, obs_dim).
     """
     envs = [make_env(int(s)) for s in seeds]
     obs = np.stack([env.reset(seed=int(s))[0] for env, s in zip(envs, seeds)])
     n = len(envs)
     ret = np.zeros(n)
-    d_t, d_o = [], []
+    d_t, d_o, seen = [], [], [obs.copy()]
     done = np.zeros(n, dtype=bool)
     while not done.all():
         actions = np.asarray(predict(obs))
@@ -43,6 +44,8 @@ def rollouts(predict: Callable[[np.ndarray], np.ndarray], make_env: Callable[[in
             done[i] = term or trunc
         d_t.append(rows_t)
         d_o.append(rows_o)
+        if trace:
+            seen.append(obs.copy())
     d_t, d_o = np.array(d_t).T, np.array(d_o).T
     out = {
         "reward": ret,
@@ -52,6 +55,7 @@ def rollouts(predict: Callable[[np.ndarray], np.ndarray], make_env: Callable[[in
     }
     if trace:
         out["d_target"], out["d_obstacle"] = d_t, d_o
+        out["observations"] = np.stack(seen[:-1], axis=1)  # (n_sims, n_steps, obs_dim)
     for env in envs:
         env.close()
     return out
@@ -60,6 +64,32 @@ def rollouts(predict: Callable[[np.ndarray], np.ndarray], make_env: Callable[[in
 def model_predict(model) -> Callable[[np.ndarray], np.ndarray]:
     """The deterministic policy mu(x) of an SB3 model, for :func:`rollouts`."""
     return lambda obs: model.predict(obs, deterministic=True)[0]
+
+
+#: Every this many test steps an observation enters the checks of :func:`naf_properties`.
+PROPERTY_STRIDE = 10
+
+
+def naf_properties(net, obs: np.ndarray, n_actions: int = 8, seed: int = 0) -> dict:
+    """Eqs (3.18)-(3.22) checked on a trained network over observations ``obs`` (N, obs_dim).
+
+    Returns the smallest eigenvalue of P = L L^T, the largest advantage A(x, u) over random
+    actions u in the scaled action box (must be <= 0), the largest |dQ/du| at u = mu(x) and the
+    largest |Q(x, mu) - V(x)| (both must vanish: mu is the maximiser of Q).
+    """
+    import torch
+
+    x = torch.as_tensor(obs, dtype=torch.float32)
+    gen = torch.Generator().manual_seed(seed)
+    with torch.no_grad():
+        eig = torch.linalg.eigvalsh(net.p_matrix(x).double()).min()
+        u = torch.rand((n_actions, *x.shape[:1], net.action_dim), generator=gen) * 2 - 1
+        a_max = max(float(net.advantage(x, u[k]).max()) for k in range(n_actions))
+        gap = (net.q_value(x, net.greedy_action(x)) - net.value(x)).abs().max()
+    mu = net.greedy_action(x).detach().requires_grad_(True)
+    (grad,) = torch.autograd.grad(net.q_value(x, mu).sum(), mu)
+    return {"min_eig_P": float(eig), "max_A": a_max, "max_grad_at_mu": float(grad.abs().max()),
+            "max_q_minus_v_at_mu": float(gap), "observations": int(x.shape[0])}
 
 
 def scene_seeds(n_sims: int, seed_offset: int) -> list[int]:
@@ -82,7 +112,9 @@ def evaluate_run(cfg, paths, progress: bool = True) -> dict:
     model, make_env = load_agent(cfg, paths.case, paths.train / WEIGHTS, paths.seed)
     final = rollouts(model_predict(model), make_env, seeds, trace=True)
     trace = {k: final.pop(k) for k in ("d_target", "d_obstacle")}
-    result = {"case": paths.case, "seed": paths.seed, "test_seeds": seeds, "final": final}
+    obs = final.pop("observations")
+    result = {"case": paths.case, "seed": paths.seed, "test_seeds": seeds, "final": final,
+              "naf_properties": naf_properties(model.policy.q_net, obs[:, ::PROPERTY_STRIDE].reshape(-1, obs.shape[-1]))}
     ckpts = sorted((paths.train / CHECKPOINTS).glob("ep*.npz"))
     if ckpts:
         rows = {"episode": [], "rms_dt": [], "collisions": [], "reward": []}
