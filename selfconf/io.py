@@ -76,7 +76,7 @@ def save_npz(path: str | Path, **arrays: np.ndarray) -> Path:
     with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_STORED) as zf:
         for name in sorted(arrays):
             buf = io.BytesIO()
-            np.save(buf, np.ascontiguousarray(arrays[name]), allow_pickle=False)
+            np.save(buf, np.asarray(arrays[name], order="C"), allow_pickle=False)
             info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
             info.external_attr = 0o644 << 16
             zf.writestr(info, buf.getvalue())

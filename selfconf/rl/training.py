@@ -198,7 +198,7 @@ class EpisodeLog(BaseCallback):
         self.episodes, self.every, self.save_ckpt = episodes, checkpoint_every, save_checkpoints
         self.rows = list(rows or [])
         self.stop_after, self.progress, self.desc = stop_after, progress, desc
-        self._pending = False
+        self._pending = self._stopped = False
         self._reset_episode()
 
     def _reset_episode(self):
@@ -242,11 +242,14 @@ class EpisodeLog(BaseCallback):
         if len(self.rows) % self.every == 0:
             self._pending = True
         self._reset_episode()
-        return self.stop_after is None or len(self.rows) < self.stop_after
+        self._stopped = self.stop_after is not None and len(self.rows) >= self.stop_after
+        return not self._stopped
 
     def _on_training_end(self) -> None:
         self.bar.close()
-        if self._pending:  # the last episode's checkpoint (its final update is done by now)
+        # The last episode's checkpoint (its final update is done by now). An interruption
+        # (stop_after) leaves its last step unstored: the previous checkpoint stands.
+        if self._pending and not self._stopped:
             self._pending = False
             self._checkpoint()
 
