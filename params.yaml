@@ -81,6 +81,7 @@ ch9:                       # Chapter 9: end-to-end collision avoidance with NAF 
   episodes: 550
   seeds: [0, 1, 2]
   checkpoint_case: case4   # Figure 9.8: checkpoint every eval.checkpoint_every episodes, 30 tests each
+  resume_every: 50         # an interrupted training resumes from its last multiple of this (ours)
   reward: {c1: 1000.0, c2: 200.0, c3: 60.0, delta: 0.1, p: 8.0, d_ref: 0.2, k_r: 2.0}
   scene:                   # sizes Sec 9.3; placements (line_x, path_x, path_z) ours
     line_width: 2.25
@@ -94,14 +95,14 @@ ch9:                       # Chapter 9: end-to-end collision avoidance with NAF 
     path_x: 0.55
     path_z: 1.05
     obstacle_motion: {p_reverse: 0.02, p_stop: 0.01, stop_steps: [5, 30]}   # ours
-  env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 400.0}
+  env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 150.0}   # velocity_gain ours (< 1/physics_dt)
   naf:
     learning_rate: 1.0e-3
     gamma: 0.99
     tau: 1.0e-3
     net_arch: [256, 256]     # ours
     batch_size: 128          # ours
-    buffer_size: 1000000
+    buffer_size: 200000      # a whole training: 550 x 360 transitions
     learning_starts: 1000    # ours
     gradient_steps: 1
     max_grad_norm: 10.0      # ours

@@ -360,13 +360,20 @@ class EnvCfg(Strict):
     n_steps: PosInt = 360  #: control steps per episode
     control_dt: PosFloat = 0.05  #: s
     physics_dt: PosFloat = 0.005  #: s (200 Hz)
-    velocity_gain: PosFloat = 400.0  #: low-level velocity loop bandwidth, 1/s (ours: 'near-perfect tracking')
+    #: Low-level velocity loop bandwidth, 1/s (ours: 'near-perfect tracking', Sec 9.2.2): the gain of
+    #: joint i is velocity_gain * M_ii(q), rescheduled every control step. Must satisfy
+    #: velocity_gain * physics_dt < 1, else a torque-saturated physics step overshoots the
+    #: reference and the loop chatters between the torque limits.
+    velocity_gain: PosFloat = 150.0
 
     @model_validator(mode="after")
     def _substeps(self) -> "EnvCfg":
         n = self.control_dt / self.physics_dt
         if abs(n - round(n)) > 1e-9:
             raise ValueError(f"control_dt={self.control_dt} is not a multiple of physics_dt={self.physics_dt}")
+        if self.velocity_gain * self.physics_dt >= 1.0:
+            raise ValueError(f"velocity_gain * physics_dt = {self.velocity_gain * self.physics_dt:g} must be < 1 "
+                             f"(velocity_gain < {1.0 / self.physics_dt:g} 1/s at physics_dt={self.physics_dt})")
         return self
 
 
@@ -378,7 +385,7 @@ class NAFCfg(Strict):
     tau: Annotated[float, Field(gt=0, le=1)] = 1.0e-3  #: Table 9.1
     net_arch: tuple[PosInt, ...] = (256, 256)
     batch_size: PosInt = 128
-    buffer_size: PosInt = 1_000_000
+    buffer_size: PosInt = 200_000  #: holds a whole training (550 x 360 = 198,000 transitions)
     learning_starts: Annotated[int, Field(ge=0)] = 1000
     gradient_steps: PosInt = 1  #: per environment step
     max_grad_norm: PosFloat = 10.0
@@ -403,6 +410,7 @@ class Ch9Cfg(Strict):
     episodes: PosInt = 550  #: Sec 9.4
     seeds: tuple[Annotated[int, Field(ge=0)], ...] = (0, 1, 2)
     checkpoint_case: str = "case4"  #: the case tested every ``eval.checkpoint_every`` episodes
+    resume_every: PosInt = 50  #: episodes between resume states of a training (ours)
     reward: RewardCfg = RewardCfg()
     scene: SceneCfg = SceneCfg()
     env: EnvCfg = EnvCfg()

@@ -15,6 +15,7 @@ ch5:
     sensitivity: {J_m_scale: [2.0]}
 ch9:
   episodes: 2
+  resume_every: 1
   seeds: [0]
   env: {n_steps: 30}
   naf: {net_arch: [32, 32], batch_size: 16, buffer_size: 1000, learning_starts: 10}

@@ -12,7 +12,7 @@ gradient step per environment step. What it leaves behind (:func:`train`):
   ``load_replay_buffer``; the zip is not byte-stable, so nothing hashes it downstream).
 
 Determinism and resuming: episode k of run ``seed`` is seeded by :func:`episode_seed` (seed, k),
-so an episode's scene never depends on the history. Every ``checkpoint_every`` episodes the whole
+so an episode's scene never depends on the history. Every ``resume_every`` episodes the whole
 learner state (weights, optimiser, noise, replay buffer, every RNG) is written to a work folder;
 an interrupted training called again with the same configuration continues from there and ends
 with the same bytes as an uninterrupted one (a test checks it).
@@ -176,7 +176,7 @@ def config_key(cfg: Ch9Cfg, case: str, seed: int) -> str:
     parts = {
         "case": cfg.cases[case].model_dump(), "seed": seed, "episodes": cfg.episodes,
         "reward": cfg.reward.model_dump(), "scene": cfg.scene.model_dump(), "env": cfg.env.model_dump(),
-        "naf": cfg.naf.model_dump(), "checkpoint_every": cfg.eval.checkpoint_every,
+        "naf": cfg.naf.model_dump(),
     }
     return hashlib.sha256(json.dumps(parts, sort_keys=True, default=list).encode()).hexdigest()[:16]
 
@@ -184,18 +184,19 @@ def config_key(cfg: Ch9Cfg, case: str, seed: int) -> str:
 class EpisodeLog(BaseCallback):
     """Per-episode statistics, checkpoints and the resume state of one training.
 
-    At every episode end it appends a row; every ``checkpoint_every`` episodes, at the start of the
-    next step (after that step's gradient update), it writes the checkpoint weights (if asked) and
-    the full resume state. ``stop_after`` ends learning after that many episodes (what an
+    At every episode end it appends a row. Every ``checkpoint_every`` episodes (checkpoint weights,
+    if asked) and every ``resume_every`` episodes (the full resume state) it writes at the start of
+    the next step, after that step's gradient update. ``stop_after`` ends learning after that many episodes (what an
     interruption does; used by tests).
     """
 
     def __init__(self, out_dir: Path, work_dir: Path, key: str, seeder: EpisodeSeeding, episodes: int,
-                 checkpoint_every: int, save_checkpoints: bool, rows: list | None = None,
+                 checkpoint_every: int, resume_every: int, save_checkpoints: bool, rows: list | None = None,
                  stop_after: int | None = None, progress: bool = True, desc: str = ""):
         super().__init__(verbose=0)
         self.out_dir, self.work_dir, self.key, self.seeder = out_dir, work_dir, key, seeder
         self.episodes, self.every, self.save_ckpt = episodes, checkpoint_every, save_checkpoints
+        self.resume_every = resume_every
         self.rows = list(rows or [])
         self.stop_after, self.progress, self.desc = stop_after, progress, desc
         self._pending = self._stopped = False
@@ -239,7 +240,8 @@ class EpisodeLog(BaseCallback):
         })
         self.bar.update(1)
         self.bar.set_postfix(reward=f"{self._ret:.4g}", refresh=False)
-        if len(self.rows) % self.every == 0:
+        ep = len(self.rows)
+        if (self.save_ckpt and ep % self.every == 0) or ep % self.resume_every == 0:
             self._pending = True
         self._reset_episode()
         self._stopped = self.stop_after is not None and len(self.rows) >= self.stop_after
@@ -255,10 +257,10 @@ class EpisodeLog(BaseCallback):
 
     def _checkpoint(self) -> None:
         ep = len(self.rows)
-        if self.save_ckpt:
+        if self.save_ckpt and ep % self.every == 0:
             save_weights(self.model, self.out_dir / CHECKPOINTS / f"ep{ep:04d}.npz")
-        if ep >= self.episodes:
-            return  # finished: train() writes the final artifacts
+        if ep >= self.episodes or ep % self.resume_every:
+            return  # finished (train() writes the final artifacts), or not a resume point
         tmp = self.work_dir.with_name(self.work_dir.name + ".tmp")
         shutil.rmtree(tmp, ignore_errors=True)
         tmp.mkdir(parents=True)
@@ -327,7 +329,7 @@ def train(cfg: Ch9Cfg, case: str, seed: int, out_dir, model_dir, work_dir, *,
     model.set_logger(Logger(folder=None, output_formats=[]))
     total = cfg.episodes * cfg.env.n_steps
     log = EpisodeLog(out_dir, work_dir, key, seeder, cfg.episodes, cfg.eval.checkpoint_every,
-                     save_checkpoints, rows, stop_after, progress, desc=f"{case} seed {seed}")
+                     cfg.resume_every, save_checkpoints, rows, stop_after, progress, desc=f"{case} seed {seed}")
     t0 = time.perf_counter()
     model.learn(total - model.num_timesteps, callback=log, reset_num_timesteps=resumed is None,
                 log_interval=None)
