@@ -95,7 +95,7 @@ ch9:                       # Chapter 9: end-to-end collision avoidance with NAF 
     path_x: 0.55
     path_z: 1.05
     obstacle_motion: {p_reverse: 0.02, p_stop: 0.01, stop_steps: [5, 30]}   # ours
-  env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 150.0}   # velocity_gain ours (< 1/physics_dt)
+  env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 190.0}   # velocity_gain ours (< 1/physics_dt)
   naf:
     learning_rate: 1.0e-3
     gamma: 0.99

@@ -364,7 +364,7 @@ class EnvCfg(Strict):
     #: joint i is velocity_gain * M_ii(q), rescheduled every control step. Must satisfy
     #: velocity_gain * physics_dt < 1, else a torque-saturated physics step overshoots the
     #: reference and the loop chatters between the torque limits.
-    velocity_gain: PosFloat = 150.0
+    velocity_gain: PosFloat = 190.0
 
     @model_validator(mode="after")
     def _substeps(self) -> "EnvCfg":

@@ -7,7 +7,8 @@
   velocity limits of :mod:`selfconf.robots.comau_smart3`. An action that is not finite or is out
   of bounds raises ``ValueError`` naming the joint and the bound: it is never clipped.
 * Each control step (``EnvCfg.control_dt`` = 50 ms) runs ``control_dt / physics_dt`` physics
-  steps of the stiff velocity loop ("near-perfect tracking", Sec 9.2.2).
+  steps of the stiff velocity loop ("near-perfect tracking", Sec 9.2.2), whose gains are
+  rescheduled from M(q) at the start of the step (:class:`~selfconf.robots.comau_smart3.VelocityLoop`).
 * Reward (9.6)-(9.10) through :func:`selfconf.envs.reward.reward` with d = |p_e - p*|, u = the
   action and d_O = the minimum distance between the robot's collision capsules and the obstacle
   sphere (``mujoco.mj_geomDistance``, capped at :data:`DISTANCE_CAP`); a collision is d_O <= 0.
@@ -74,6 +75,17 @@ class Physics(dm_mujoco.Physics):
             mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, robot.TARGET_BODY)]
         self._robot_geoms = tuple(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, g)
                                   for g in robot.COLLISION_GEOMS)
+        gain = getattr(self, "_velocity_gain", None)
+        self.velocity_loop = None if gain is None else robot.VelocityLoop(m, gain)
+
+    def set_velocity_gain(self, gain: float) -> None:
+        """Bandwidth of the velocity loop, 1/s (``EnvCfg.velocity_gain``), kept across reloads."""
+        self._velocity_gain = float(gain)
+        self.velocity_loop = robot.VelocityLoop(self.model.ptr, gain)
+
+    def update_velocity_gains(self) -> None:
+        """Reschedule kv_i = gain * M_ii(q) at the current configuration (once per control step)."""
+        self.velocity_loop.update(self._d)
 
     def ee_position(self) -> np.ndarray:
         """p_e, the tool-tip site position, m (a view into mjData)."""
@@ -231,6 +243,7 @@ class CollisionAvoidance(base.Task):
         self._check_action(a)
         self._action[:] = a
         physics.data.ctrl[:] = a
+        physics.update_velocity_gains()
         # The obstacle is kinematic: place it where it is at the end of this control step, so the
         # kinematics pass that ends Physics.step sees robot and obstacle at the same instant.
         self._advance_obstacle()
@@ -265,6 +278,7 @@ def make_env(task: TaskCfg, scene: SceneCfg = SceneCfg(), env: EnvCfg = EnvCfg()
              reward: RewardCfg = RewardCfg(), seed: int | None = 0) -> control.Environment:
     """The dm_control environment of one case: ``EnvCfg.n_steps`` control steps per episode."""
     physics = Physics.from_xml_string(robot.build_mjcf(scene, env))
+    physics.set_velocity_gain(env.velocity_gain)
     n_sub = int(round(env.control_dt / env.physics_dt))
     ca = CollisionAvoidance(task, scene, env, reward, random=seed)
     # dm_control ends the episode once step_count >= time_limit / control_timestep; the half step

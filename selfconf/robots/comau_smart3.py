@@ -61,8 +61,9 @@ link masses                      50, 30, 18, 8, 3, 2 kg      ours, plausible for
 link inertias                    from the capsule shapes     ours (MuJoCo computes them from the mass)
 rotor (reflected) inertia        ARMATURE below              ours (order of J_m k_r^2)
 velocity loop                    MuJoCo ``velocity``          ours: Sec 9.2.2 "near-perfect tracking";
-                                 actuators, kv = velocity_    kv_i = EnvCfg.velocity_gain * M_ii(q = 0)
-                                 gain * M_ii(home)            (reflected inertia incl. armature)
+                                 actuators, kv_i = velocity_  the gain is rescheduled every control
+                                 gain * M_ii(q)               step (:class:`VelocityLoop`) from the
+                                                             reflected inertia M_ii(q) (armature incl.)
 gravity                          compensated (``gravcomp``)   ours: so gravity does not bias tracking
 collision geometry               7 capsules                  ours; used for distance queries only
 ===============================  ==========================  ==========================================
@@ -76,11 +77,27 @@ Deviations from the thesis' V-Rep scene
 * Contacts are disabled (``<flag contact="disable"/>``): the capsules serve
   ``mujoco.mj_geomDistance`` (the d_O of (9.9)) only. In V-Rep the obstacle was collidable and the
   physics engine handled the contact reaction; here a collision is the event d_O <= 0 and the arm
-  passes through the sphere. Joint limits are constraints (flag ``limit``) and stay enforced.
+  passes through the sphere. Joint limits are constraints (flag ``limit``) and stay enforced:
+  soft ones (``solreflimit`` = 0.01 s), so an impact at full speed overshoots by about
+  v_max * physics_dt (<= 0.05 rad) for a step and then rests within 0.005 rad of the limit.
+* Combined fast motions can need more than the torque limits (j3's 413 N m first, against the
+  centrifugal and Coriolis torques of j1/j2 at full speed); the loop then saturates and qdot lags
+  the reference, which the observation (9.4) shows.
 * The production line is a visual box (not collidable); the obstacle is a mocap body driven
   kinematically by the task.
 * The velocity loop tracks a reference within one control step when the torque limits allow it
   (Sec 9.2.2 assumes so); large steps on the heavy joints are torque-limited.
+
+Why the velocity gain is scheduled
+----------------------------------
+With ``implicitfast`` a velocity actuator is integrated implicitly (unconditionally stable) only
+while its force is inside ``forcerange``; a clamped actuator is explicit. A clamped physics step
+then changes qdot_i by tau_max dt / M_ii, which overshoots the reference unless
+kv_i dt / M_ii < 1; past that the loop chatters between +-tau_max. M_ii(q) of the base joint
+varies by a factor of about 6 between a folded and a stretched arm, so a constant kv is either
+chattering somewhere or slow elsewhere. kv_i = velocity_gain * M_ii(q) with
+velocity_gain * dt < 1 (checked by :class:`~selfconf.config.EnvCfg`) has neither problem: the
+tracking error shrinks by 1 / (1 + velocity_gain dt) per unsaturated physics step at every pose.
 """
 
 from __future__ import annotations
@@ -290,12 +307,37 @@ def reflected_inertia(xml: str, qpos: np.ndarray | None = None) -> np.ndarray:
     return np.diag(full).copy()
 
 
+class VelocityLoop:
+    """The low-level velocity loop's gain schedule kv_i = gain * M_ii(q) (see the module notes).
+
+    :meth:`update` writes the gains of the current configuration into the model's velocity
+    actuators (``actuator_gainprm[:, 0] = kv``, ``actuator_biasprm[:, 2] = -kv``); it reads the
+    joint-space inertia that MuJoCo's last position stage left in ``data.M``, so call it right
+    after ``mj_forward`` / ``mj_step1`` / a dm_control ``Physics.step``, once per control step.
+    """
+
+    def __init__(self, model: mujoco.MjModel, gain: float):
+        n = len(JOINT_NAMES)
+        if not (model.nu == model.nv == n and np.array_equal(model.actuator_trnid[:, 0], np.arange(n))
+                and np.array_equal(model.jnt_dofadr[:n], np.arange(n))):
+            raise ValueError("VelocityLoop expects actuator i on joint i with dof i (build_mjcf's layout)")
+        self.model, self.gain = model, float(gain)
+        self._diag = (model.M_rowadr + model.M_rownnz - 1).copy()  # CSR rows end on the diagonal
+        self._kv = np.empty(n)
+
+    def update(self, data: mujoco.MjData) -> np.ndarray:
+        np.multiply(data.M[self._diag], self.gain, out=self._kv)
+        self.model.actuator_gainprm[:, 0] = self._kv
+        self.model.actuator_biasprm[:, 2] = -self._kv
+        return self._kv
+
+
 @functools.lru_cache(maxsize=16)
 def build_mjcf(scene: SceneCfg, env: EnvCfg) -> str:
     """The MJCF (XML string) of the arm in the Sec 9.3 scene.
 
-    Velocity actuators: kv_i = ``env.velocity_gain`` * M_ii(q = 0) (1/s times kg m^2), so that
-    the low-level loop has a bandwidth of ``velocity_gain`` at home; force ranges are
+    Velocity actuators: kv_i = ``env.velocity_gain`` * M_ii(q = 0) (1/s times kg m^2), the
+    schedule of :class:`VelocityLoop` at home (which a simulation must keep applying); force ranges are
     :data:`TORQUE_LIMIT`; timestep ``env.physics_dt``. Raises ``ValueError`` if the scene
     contradicts Sec 9.4 (see :func:`check_scene`).
     """
