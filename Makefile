@@ -8,6 +8,8 @@ STAMP  := $(VENV)/.installed
 export OMP_NUM_THREADS := 1
 export SOURCE_DATE_EPOCH := 0
 export MPLBACKEND := Agg
+# No on-screen GL anywhere; the one rendering stage (Figure 9.10) asks for EGL itself.
+export MUJOCO_GL := disable
 
 .PHONY: repro test bench venv clean-venv
 

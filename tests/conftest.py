@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 import copy
+import os
 from pathlib import Path
 
 import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
+
+# As the Makefile: no on-screen GL (the render stage asks for EGL itself), one BLAS thread.
+os.environ.setdefault("MUJOCO_GL", "disable")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 
 def merge(base: dict, overrides: dict) -> dict:

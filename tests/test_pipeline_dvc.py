@@ -20,7 +20,7 @@ from conftest import ROOT, smoke_params_dict
 
 pytestmark = pytest.mark.integration
 
-GENERATED = ("figures", "metrics", "data/ch5", "thesis_tables.md", "dvc.lock")
+GENERATED = ("figures", "metrics", "data/ch5", "data/ch9", "thesis_tables.md", "dvc.lock")
 
 
 def _env() -> dict:
@@ -86,6 +86,22 @@ def test_smoke_report_judges_chapter_5(smoke_repo):
     for claim in ("C2.traj", "C5.smc", "C5.vga", "C5.switch", "C5.4", "C5.5", "C5.6"):
         line = next(l for l in text.splitlines() if l.startswith(f"| {claim} |"))
         assert "not yet run" not in line, line
+
+
+def test_smoke_report_judges_chapter_9(smoke_repo):
+    text = (smoke_repo / "thesis_tables.md").read_text()
+    for claim in ("C3.naf", "C9.learn", "C9.2", "C9.8", "C9.9"):
+        line = next(l for l in text.splitlines() if l.startswith(f"| {claim} |"))
+        assert "not yet run" not in line, line
+    assert "### Table 9.2" in text and "| case4 |" in text
+    for number in ("9_1", "9_2", "9_4", "9_5", "9_6", "9_7", "9_8", "9_9", "9_10"):
+        assert (smoke_repo / "figures" / f"fig_{number}.png").stat().st_size > 1000, number
+    # the artifacts users open with the library
+    from selfconf.cli import inspect
+
+    run = smoke_repo / "data" / "ch9"
+    assert "transitions: 60 of capacity" in "\n".join(inspect(run / "models" / "case4_s0" / "replay_buffer.pkl"))
+    assert "trained steps: 60" in "\n".join(inspect(run / "models" / "case4_s0" / "model.zip"))
 
 
 def test_bad_params_stop_before_any_output(tmp_path):

@@ -131,3 +131,11 @@ def fig_frames(frames: list[np.ndarray], times: list[float], path, title: str):
     fig.suptitle(title)
     fig.tight_layout()
     save_figure(fig, path)
+
+
+def fig_unavailable(path, message: str):
+    """A figure that states why it could not be produced here."""
+    fig, ax = subplots(1, 1, width=6.0, height=1.2)
+    ax.set_axis_off()
+    ax.text(0.5, 0.5, message, ha="center", va="center", wrap=True)
+    save_figure(fig, path)

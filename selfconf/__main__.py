@@ -1,0 +1,5 @@
+import sys
+
+from selfconf.cli import main
+
+sys.exit(main())

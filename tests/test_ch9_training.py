@@ -1,0 +1,176 @@
+"""Chapter 9 training, resuming, test simulations, artifacts and their inspection (smoke budgets)."""
+
+from __future__ import annotations
+
+import filecmp
+
+import numpy as np
+import pytest
+
+from conftest import merge, smoke_params_dict
+from selfconf.cli import inspect, main as cli_main
+from selfconf.config import parse_params
+from selfconf.envs.reward import reward
+from selfconf.report.stats import stratified_bootstrap_ci, summarise
+from selfconf.rl.evaluation import naf_properties, rollouts, scene_seeds
+from selfconf.rl.training import (CHECKPOINTS, EPISODES, WEIGHTS, EpisodeSeeding, RunPaths, episode_seed,
+                                  load_agent, load_weights, make_agent, make_gym, read_episodes, save_weights, train)
+
+
+def _same_rows(a, b) -> bool:
+    """Row lists equal at the precision of the metrics files, NaN (no update yet) equal to NaN."""
+    import json
+
+    from selfconf.io import _clean
+
+    return json.dumps(_clean(a), sort_keys=True) == json.dumps(_clean(b), sort_keys=True)
+
+
+def _cfg(**ch9):
+    return parse_params(merge(smoke_params_dict(), {"ch9": ch9})).ch9
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    """One uninterrupted 3-episode training of Case 4 with checkpoints."""
+    cfg = _cfg(episodes=3)
+    paths = RunPaths(tmp_path_factory.mktemp("run"), "case4", 0)
+    rows = train(cfg, "case4", 0, paths.train, paths.models, paths.work, save_checkpoints=True, progress=False)
+    return cfg, paths, rows
+
+
+def test_training_writes_its_artifacts(trained):
+    cfg, paths, rows = trained
+    assert [r["episode"] for r in rows] == [1, 2, 3]
+    assert _same_rows(read_episodes(paths.train / EPISODES), rows)
+    assert sorted(p.name for p in (paths.train / CHECKPOINTS).iterdir()) == ["ep0001.npz", "ep0002.npz", "ep0003.npz"]
+    assert filecmp.cmp(paths.train / WEIGHTS, paths.train / CHECKPOINTS / "ep0003.npz", shallow=False)
+    assert (paths.models / "model.zip").exists() and (paths.models / "replay_buffer.pkl").exists()
+    assert not paths.work.exists()  # resume state removed once finished
+    # the noise decays once per episode: 1, 0.99, 0.9801 (Table 9.1 decay 0.01)
+    assert [r["noise_scale"] for r in rows] == pytest.approx([1.0, 0.99, 0.99**2])
+
+
+def test_episode_log_matches_the_environment(trained):
+    cfg, paths, rows = trained
+    for r in rows:
+        assert r["reward"] < 0 and r["rms_dt"] > 0 and 0 <= r["collisions"] <= cfg.env.n_steps
+
+
+def test_interrupted_training_resumes_to_identical_bytes(trained, tmp_path):
+    cfg, ref, rows = trained
+    paths = RunPaths(tmp_path, "case4", 0)
+    part = train(cfg, "case4", 0, paths.train, paths.models, paths.work, save_checkpoints=True,
+                 progress=False, stop_after=2)
+    assert len(part) == 2 and (paths.work / "state.pkl").exists()
+    again = train(cfg, "case4", 0, paths.train, paths.models, paths.work, save_checkpoints=True, progress=False)
+    assert _same_rows(again, rows)
+    for rel in (WEIGHTS, EPISODES, f"{CHECKPOINTS}/ep0002.npz"):
+        assert filecmp.cmp(ref.train / rel, paths.train / rel, shallow=False), rel
+    assert filecmp.cmp(ref.models / "replay_buffer.pkl", paths.models / "replay_buffer.pkl", shallow=False)
+
+
+def test_resume_state_of_another_configuration_is_ignored(tmp_path, capsys):
+    cfg = _cfg(episodes=3)
+    paths = RunPaths(tmp_path, "case1", 0)
+    train(cfg, "case1", 0, paths.train, paths.models, paths.work, progress=False, stop_after=2)
+    assert (paths.work / "state.pkl").exists()
+    other = _cfg(episodes=3, reward={"c2": 100.0})
+    rows = train(other, "case1", 0, paths.train, paths.models, paths.work, progress=False)
+    assert len(rows) == 3
+    assert "another configuration" in capsys.readouterr().out
+
+
+def test_unknown_case_is_a_clear_error(tmp_path):
+    with pytest.raises(KeyError, match="unknown case 'case9'"):
+        train(_cfg(), "case9", 0, tmp_path / "a", tmp_path / "b", tmp_path / "c")
+
+
+def test_episode_seeding_makes_episodes_history_free():
+    cfg = _cfg()
+    a = EpisodeSeeding(make_gym(cfg, cfg.cases["case4"], 0), seed=3)
+    b = EpisodeSeeding(make_gym(cfg, cfg.cases["case4"], 0), seed=3, episode=2)
+    first = [a.reset(seed=123)[0] for _ in range(3)]  # a passed seed is ignored
+    assert np.array_equal(first[2], b.reset()[0])
+    assert not np.array_equal(first[0], first[1])
+    assert episode_seed(3, 2) != episode_seed(2, 3)
+
+
+def test_weights_round_trip_and_clear_errors(trained, tmp_path):
+    cfg, paths, _ = trained
+    model, make_env = load_agent(cfg, "case4", paths.train / WEIGHTS)
+    obs = make_env(5).reset(seed=5)[0]
+    out = save_weights(model, tmp_path / "w.npz")
+    assert filecmp.cmp(out, paths.train / WEIGHTS, shallow=False)
+    fresh = make_agent(cfg, make_env(0), seed=1)
+    assert not np.allclose(fresh.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
+    load_weights(fresh, out)
+    assert np.array_equal(fresh.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
+    with pytest.raises(FileNotFoundError, match="no such weights file"):
+        load_weights(fresh, tmp_path / "missing.npz")
+    (tmp_path / "bad.npz").write_bytes(b"not a zip")
+    with pytest.raises(ValueError, match="bad.npz: not a readable weights file"):
+        load_weights(fresh, tmp_path / "bad.npz")
+    wide = make_agent(_cfg(naf={"net_arch": [16, 16]}), make_env(0), seed=0)
+    with pytest.raises(ValueError, match="do not fit this network.*shape differs"):
+        load_weights(wide, out)
+
+
+def test_rollouts_agree_with_a_hand_written_loop(trained):
+    cfg, paths, _ = trained
+    model, make_env = load_agent(cfg, "case4", paths.train / WEIGHTS)
+    seeds = scene_seeds(2, cfg.eval.seed_offset)
+    res = rollouts(lambda o: model.predict(o, deterministic=True)[0], make_env, seeds, trace=True)
+    for i, s in enumerate(seeds):
+        env = make_env(s)
+        obs, _ = env.reset(seed=s)
+        total, d2, coll, done = 0.0, [], 0, False
+        while not done:
+            a = model.predict(obs, deterministic=True)[0]
+            obs, r, term, trunc, info = env.step(a)
+            assert r == pytest.approx(float(reward(info["d_target"], a, info["d_obstacle"], cfg.reward)), rel=1e-5)
+            total += r
+            d2.append(info["d_target"] ** 2)
+            coll += info["d_obstacle"] <= 0
+            done = term or trunc
+        assert res["reward"][i] == pytest.approx(total)
+        assert res["rms_dt"][i] == pytest.approx(np.sqrt(np.mean(d2)))
+        assert res["collisions"][i] == coll
+    assert res["observations"].shape == (2, cfg.env.n_steps, 22)
+
+
+def test_naf_properties_hold_on_a_trained_network(trained):
+    cfg, paths, _ = trained
+    model, make_env = load_agent(cfg, "case4", paths.train / WEIGHTS)
+    obs = np.stack([make_env(s).reset(seed=s)[0] for s in range(20)])
+    props = naf_properties(model.policy.q_net, obs)
+    assert props["min_eig_P"] > 0 and props["max_A"] <= 0
+    assert props["max_grad_at_mu"] < 1e-5 and props["max_q_minus_v_at_mu"] < 1e-5
+
+
+def test_inspect_reads_every_artifact(trained, tmp_path, capsys):
+    cfg, paths, _ = trained
+    n = 3 * cfg.env.n_steps
+    assert f"transitions: {n} of capacity {cfg.naf.buffer_size}" in "\n".join(inspect(paths.models / "replay_buffer.pkl"))
+    assert f"trained steps: {n}" in "\n".join(inspect(paths.models / "model.zip"))
+    assert "3 episodes" in inspect(paths.train / EPISODES)[0]
+    assert "q_net.head.weight" in "\n".join(inspect(paths.train / WEIGHTS))
+    assert cli_main(["inspect", str(tmp_path / "nothing.zip")]) == 2
+    assert "no such file" in capsys.readouterr().err
+    (tmp_path / "x.txt").write_text("x")
+    assert cli_main(["inspect", str(tmp_path / "x.txt")]) == 2
+    assert "unknown artifact type" in capsys.readouterr().err
+
+
+def test_bootstrap_interval():
+    rng = np.random.default_rng(1)
+    groups = [rng.normal(m, 1.0, 30) for m in (0.0, 0.5, 1.0)]
+    mean, lo, hi = stratified_bootstrap_ci(groups, seed=0)
+    assert lo < mean < hi
+    assert (mean, lo, hi) == stratified_bootstrap_ci(groups, seed=0)
+    # seed-to-seed spread widens the interval against one pooled run
+    _, plo, phi = stratified_bootstrap_ci([np.concatenate(groups)], seed=0)
+    assert hi - lo > phi - plo
+    s = summarise(groups)
+    assert s["per_seed"] == pytest.approx([g.mean() for g in groups])
+    assert s["seed_std"] == pytest.approx(np.std([g.mean() for g in groups], ddof=1))
