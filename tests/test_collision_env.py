@@ -268,3 +268,16 @@ def test_gym_reset_seed_is_deterministic_and_truncates_at_360():
     # the gym episode of seed s is the dm_control episode of make_env(seed=s)
     dm = ca.make_env(TaskCfg(target="random", obstacle="random", random_init=True), SCENE, ENV, REWARD, seed=7)
     np.testing.assert_array_equal(x1[0], np.concatenate(list(dm.reset().observation.values())).astype(np.float32))
+
+
+def test_physics_pickles_and_copies_with_its_velocity_loop():
+    import pickle
+
+    env = ca.case1(seed=0)
+    env.reset()
+    env.step(0.2 * VMAX)
+    for ph in (pickle.loads(pickle.dumps(env.physics)), env.physics.copy()):
+        np.testing.assert_array_equal(ph.data.qpos, env.physics.data.qpos)
+        ph.update_velocity_gains()
+        np.testing.assert_allclose(ph.model.actuator_gainprm[:, 0],
+                                   env.physics.velocity_loop.update(env.physics.data.ptr))

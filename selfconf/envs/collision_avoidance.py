@@ -78,6 +78,20 @@ class Physics(dm_mujoco.Physics):
         gain = getattr(self, "_velocity_gain", None)
         self.velocity_loop = None if gain is None else robot.VelocityLoop(m, gain)
 
+    def __getstate__(self):
+        return self.data, getattr(self, "_velocity_gain", None)
+
+    def __setstate__(self, state):
+        data, self._velocity_gain = state
+        super().__setstate__(data)
+
+    def copy(self, share_model=False):
+        self_copy = super().copy(share_model=share_model)
+        gain = getattr(self, "_velocity_gain", None)
+        if gain is not None:
+            self_copy.set_velocity_gain(gain)
+        return self_copy
+
     def set_velocity_gain(self, gain: float) -> None:
         """Bandwidth of the velocity loop, 1/s (``EnvCfg.velocity_gain``), kept across reloads."""
         self._velocity_gain = float(gain)
