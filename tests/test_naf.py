@@ -38,7 +38,10 @@ class Bandit(gym.Env):
 
 
 class Lqr(gym.Env):
-    """Scalar LQR x' = x + u, reward -(x^2 + u^2), 20-step episodes truncated (not terminated)."""
+    """Scalar LQR x' = x + u, reward -(x^2 + u^2), 20-step episodes truncated (not terminated).
+
+    Truncation keeps the discounted infinite-horizon problem, whose optimum is the Riccati gain.
+    """
 
     observation_space = spaces.Box(-5.0, 5.0, (1,), np.float32)
     action_space = spaces.Box(-2.0, 2.0, (1,), np.float32)
@@ -359,7 +362,7 @@ def test_learns_the_bandit_optimum():
     env = DummyVecEnv([Bandit])
     env.seed(0)
     noise = DecayingOUNoise(np.zeros(1), sigma=0.5, decay=0.0, seed=0)
-    model = NAF(MlpPolicy, env, seed=0, learning_rate=3e-3, learning_starts=100, batch_size=64,
+    model = NAF(MlpPolicy, env, seed=0, learning_rate=3e-3, learning_starts=100, batch_size=64, reward_scale=1.0,
                 action_noise=noise, policy_kwargs=TINY)
     model.learn(700)
     x = th.linspace(-0.9, 0.9, 7).unsqueeze(1)
@@ -374,7 +377,7 @@ def test_learns_the_bandit_optimum():
 
 
 def test_learns_scalar_lqr_gain():
-    gamma = 0.9
+    gamma = 0.5  # far enough from 1 that a target without gamma gives a visibly different gain
     # Riccati for x' = x + u, cost x^2 + u^2: S = 1 + gamma S - (gamma S)^2 / (1 + gamma S), u = -K x
     s = 1.0
     for _ in range(200):
@@ -383,9 +386,11 @@ def test_learns_scalar_lqr_gain():
     env = DummyVecEnv([Lqr])
     env.seed(0)
     noise = DecayingOUNoise(np.zeros(1), sigma=0.3, decay=0.0, seed=0)
-    model = NAF("MlpPolicy", env, seed=0, gamma=gamma, tau=0.05, learning_rate=3e-3, learning_starts=200,
+    model = NAF("MlpPolicy", env, seed=0, gamma=gamma, tau=0.05, learning_rate=3e-3, learning_starts=200, reward_scale=0.1,
                 batch_size=64, action_noise=noise, policy_kwargs=TINY)
+    # reward_scale 0.1 keeps Q of O(1); with Q of O(100) the shared trunk drives tanh(mu) into
+    # saturation before V has caught up, P collapses and mu never recovers (seen with scale 1).
     model.learn(2500)
     x = np.linspace(-1.5, 1.5, 7, dtype=np.float32)[:, None]
     u, _ = model.predict(x, deterministic=True)
-    assert np.allclose(u, -k * x, atol=0.2), (u.ravel(), (-k * x).ravel())
+    assert np.allclose(u, -k * x, atol=0.12), (u.ravel(), (-k * x).ravel())

@@ -87,8 +87,11 @@ class NAF(OffPolicyAlgorithm):
         dt=1 (DDPG's OU values), seeded from ``seed``; ``None`` means no noise (SB3 semantics); any
         ``ActionNoise`` is used as given. With several environments a ``DecayingOUNoise`` gets one
         independent stream per environment (``DecayingOUNoise.vectorized``).
-    :param reward_scale: multiplies the reward in the target (1.0; the thesis task's rewards are
-        O(1e3) per step, use ~1e-3 there). Q and V are then in scaled reward units.
+    :param reward_scale: multiplies the reward in the target; Q and V are in scaled reward units.
+        NAF needs it more than TD3: with |Q| of O(100) or more the V head's early error pushes mu
+        (shared trunk) into tanh saturation, P collapses and mu stays stuck. 0.01 suits per-step
+        rewards of O(1-10) (Pendulum: mean of the last 10 of 15k-step episodes, seed 0, -1453 with
+        1.0, -305 with 0.1, -224 with 0.01); the thesis task's rewards are O(1e3) per step.
     :param normalize_input: running mean/variance normalisation of the observations inside the
         network, updated from every sampled minibatch (Algorithm 2's "normalize the mini batch")
     :param max_grad_norm: gradient-norm clipping bound (10, SB3's DQN default)
@@ -124,7 +127,7 @@ class NAF(OffPolicyAlgorithm):
         train_freq: int | tuple[int, str] = 1,
         gradient_steps: int = 1,
         action_noise: ActionNoise | str | None = DEFAULT_NOISE,
-        reward_scale: float = 1.0,
+        reward_scale: float = 0.01,
         normalize_input: bool = True,
         max_grad_norm: float = 10.0,
         loss: str = "mse",
