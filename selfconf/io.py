@@ -96,6 +96,23 @@ def load_npz(path: str | Path) -> dict[str, np.ndarray]:
         raise ValueError(f"{path}: corrupt array archive ({exc})") from exc
 
 
+def normalize_zip(path: str | Path, rewrite=None) -> Path:
+    """Rewrite a zip archive (e.g. an SB3 model) with fixed entry timestamps, same entries and
+    compression, so that the same content gives the same bytes. ``rewrite(name, data) -> data``
+    may edit entries on the way (e.g. drop memory addresses from descriptive text)."""
+    path = Path(path)
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    with zipfile.ZipFile(path) as src, zipfile.ZipFile(tmp, "w") as dst:
+        for info in src.infolist():
+            fixed = zipfile.ZipInfo(info.filename, date_time=(1980, 1, 1, 0, 0, 0))
+            fixed.compress_type = info.compress_type
+            fixed.external_attr = info.external_attr
+            data = src.read(info)
+            dst.writestr(fixed, rewrite(info.filename, data) if rewrite else data)
+    tmp.replace(path)
+    return path
+
+
 def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
     """Save a matplotlib figure as PNG with no software/time metadata, then close it."""
     import matplotlib.pyplot as plt

@@ -67,7 +67,8 @@ def test_interrupted_training_resumes_to_identical_bytes(trained, tmp_path):
     assert _same_rows(again, rows)
     for rel in (WEIGHTS, EPISODES, f"{CHECKPOINTS}/ep0002.npz"):
         assert filecmp.cmp(ref.train / rel, paths.train / rel, shallow=False), rel
-    assert filecmp.cmp(ref.models / "replay_buffer.pkl", paths.models / "replay_buffer.pkl", shallow=False)
+    for rel in ("replay_buffer.pkl", "model.zip"):
+        assert filecmp.cmp(ref.models / rel, paths.models / rel, shallow=False), rel
 
 
 def test_resume_state_of_another_configuration_is_ignored(tmp_path, capsys):

@@ -1,7 +1,8 @@
 """End to end: the smoke configuration of the whole DVC pipeline, run in a temporary copy.
 
-`dvc repro` then `dvc repro -f` must give byte-identical dvc.lock, metrics, figures and
-thesis_tables.md, and a third `dvc repro` must rerun nothing. Also checks that a bad
+`make repro`'s runner (parallel matrix stages + `dvc commit`) then a serial `dvc repro -f` must
+give byte-identical dvc.lock, metrics, figures and thesis_tables.md, and a third `dvc repro` must
+rerun nothing. Also checks that a bad
 params.yaml stops the pipeline before any output is written.
 """
 
@@ -63,7 +64,8 @@ def _outputs(root: Path) -> dict[str, bytes]:
 @pytest.fixture(scope="module")
 def smoke_repo(tmp_path_factory):
     repo = _copy_repo(tmp_path_factory.mktemp("smoke"), smoke_params_dict())
-    _run([sys.executable, "-m", "dvc", "repro"], repo)
+    # what `make repro` runs: matrix stages in parallel processes, recorded by `dvc commit`
+    _run([sys.executable, "pipeline/repro.py", "--jobs", "2"], repo)
     return repo
 
 

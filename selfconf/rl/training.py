@@ -9,7 +9,8 @@ gradient step per environment step. What it leaves behind (:func:`train`):
   count, minimum robot-obstacle distance, noise scale);
 - ``checkpoints/epNNNN.npz`` every ``checkpoint_every`` episodes, when asked (Figure 9.8);
 - ``model.zip`` and ``replay_buffer.pkl`` (SB3's own formats, for ``NAF.load`` and
-  ``load_replay_buffer``; the zip is not byte-stable, so nothing hashes it downstream).
+  ``load_replay_buffer``; the zip is made byte-stable by :func:`save_model`, but downstream stages
+  still depend on ``weights.npz`` only).
 
 Determinism and resuming: episode k of run ``seed`` is seeded by :func:`episode_seed` (seed, k),
 so an episode's scene never depends on the history. Every ``resume_every`` episodes the whole
@@ -24,6 +25,7 @@ import hashlib
 import json
 import pickle
 import random
+import re
 import shutil
 import time
 from dataclasses import dataclass
@@ -39,7 +41,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv
 from tqdm import tqdm
 
 from selfconf.config import Ch9Cfg, TaskCfg
-from selfconf.io import save_npz, write_json
+from selfconf.io import normalize_zip, save_npz, write_json
 from selfconf.rl.naf import NAF
 from selfconf.rl.noise import DecayingOUNoise
 
@@ -169,6 +171,19 @@ def load_weights(model: NAF, path) -> NAF:
         raise ValueError(f"{path}: weights do not fit this network ({detail})")
     model.policy.load_state_dict(state)
     return model
+
+
+def _strip_addresses(name: str, data: bytes) -> bytes:
+    # SB3 writes human-readable reprs ("<function ... at 0x7f...>") beside the serialized values;
+    # only the reprs carry addresses, and loading reads the serialized values.
+    return re.sub(rb" at 0x[0-9a-f]+", b" at 0x0", data) if name == "data" else data
+
+
+def save_model(model: NAF, path) -> Path:
+    """SB3's ``model.save`` made byte-stable: no wall-clock start time, no memory addresses in the
+    descriptive text, fixed zip timestamps."""
+    model.save(path, exclude=["start_time"])
+    return normalize_zip(path, _strip_addresses)
 
 
 def config_key(cfg: Ch9Cfg, case: str, seed: int) -> str:
@@ -340,7 +355,8 @@ def train(cfg: Ch9Cfg, case: str, seed: int, out_dir, model_dir, work_dir, *,
     model_dir.mkdir(parents=True, exist_ok=True)
     save_weights(model, out_dir / WEIGHTS)
     write_json(out_dir / EPISODES, {"case": case, "seed": seed, "episodes": log.rows})
-    model.save(model_dir / MODEL)
+    model._num_timesteps_at_start = 0  # SB3's fps bookkeeping: a resumed run saves as an uninterrupted one
+    save_model(model, model_dir / MODEL)
     model.save_replay_buffer(model_dir / BUFFER)
     if timings_path is not None:  # outside every hashed output (architecture.md, Determinism)
         write_json(timings_path, {"case": case, "seed": seed, "seconds": elapsed,

@@ -1,0 +1,82 @@
+"""``make repro``: ``dvc repro`` with the expensive matrix stages run in parallel processes.
+
+DVC runs one stage at a time, and parallel ``dvc queue`` workers can fail silently
+(architecture.md). So, for each group of independent matrix stages in order (``ch9_train@*``, then
+``ch9_eval@*``), this runner asks DVC which members are out of date, runs their own ``cmd`` from
+dvc.yaml in ``--jobs`` worker processes, and records each finished one with ``dvc commit`` (which
+hashes its deps and outs exactly as ``dvc repro`` would). A final ``dvc repro`` runs the rest and
+finds the matrix stages up to date. A failed member stops the run after the others finish, with its
+log named; members already committed are kept.
+
+    python pipeline/repro.py [--jobs N] [--dry]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+#: Matrix stages whose members are independent of each other, in dependency order.
+PARALLEL_GROUPS = ("ch9_train", "ch9_eval")
+LOG_DIR = Path("data/logs")
+
+
+def _stages(group: str) -> list[tuple[str, str]]:
+    """(address, resolved cmd) of every member of a matrix stage, from DVC itself."""
+    from dvc.repo import Repo
+
+    with Repo() as repo:
+        return [(s.addressing, s.cmd) for s in repo.index.stages if s.addressing.startswith(f"{group}@")]
+
+
+def _outdated(addresses: list[str]) -> list[str]:
+    from dvc.repo import Repo
+
+    with Repo() as repo:
+        return [a for a in addresses if repo.status(targets=[a])]
+
+
+def _run(address: str, cmd: str) -> tuple[str, int, float]:
+    LOG_DIR.mkdir(parents=True, exist_ok=True)
+    log = LOG_DIR / f"{address.replace('@', '_')}.log"
+    t0 = time.perf_counter()
+    with open(log, "w") as fh:
+        rc = subprocess.run(cmd, shell=True, stdout=fh, stderr=subprocess.STDOUT).returncode
+    if rc == 0:
+        rc = subprocess.run([sys.executable, "-m", "dvc", "commit", "-f", "-q", address]).returncode
+    return address, rc, time.perf_counter() - t0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--dry", action="store_true", help="list what would run in parallel, run nothing")
+    args = ap.parse_args(argv)
+    for group in PARALLEL_GROUPS:
+        members = dict(_stages(group))
+        todo = _outdated(list(members))
+        print(f"{group}: {len(todo)} of {len(members)} out of date" + (f", running with {args.jobs} jobs" if todo else ""))
+        if args.dry or not todo:
+            continue
+        failed = []
+        with ThreadPoolExecutor(max_workers=args.jobs) as pool:  # threads only wait on processes
+            for address, rc, secs in pool.map(lambda a: _run(a, members[a]), todo):
+                print(f"  {address}: {'done' if rc == 0 else f'FAILED (rc {rc})'} in {secs:.0f} s")
+                if rc:
+                    failed.append(address)
+        if failed:
+            logs = ", ".join(str(LOG_DIR / f"{a.replace('@', '_')}.log") for a in failed)
+            print(f"stopping: {len(failed)} stage(s) failed; see {logs}", file=sys.stderr)
+            return 1
+    if args.dry:
+        return 0
+    return subprocess.run([sys.executable, "-m", "dvc", "repro"]).returncode
+
+
+if __name__ == "__main__":
+    sys.exit(main())
