@@ -24,6 +24,7 @@ import torch as th
 from gymnasium import spaces
 from stable_baselines3 import TD3
 from stable_baselines3.common.evaluation import evaluate_policy
+from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.noise import NormalActionNoise
 
 from selfconf.rl import NAF
@@ -42,7 +43,7 @@ def run(algo: str, seed: int, steps: int, net_arch: list[int], batch_size: int) 
     model.learn(steps)
     elapsed = time.perf_counter() - t0
     train_last10 = float(np.mean([ep["r"] for ep in list(model.ep_info_buffer)[-10:]]))
-    eval_env = gym.make("Pendulum-v1")
+    eval_env = Monitor(gym.make("Pendulum-v1"))
     eval_env.reset(seed=10_000 + seed)
     eval_mean, _ = evaluate_policy(model, eval_env, n_eval_episodes=10, deterministic=True)
     return dict(eval=float(eval_mean), train_last10=train_last10, steps_per_s=steps / elapsed)

@@ -58,13 +58,15 @@ class NAF(OffPolicyAlgorithm):
     theta_TAR <- tau * theta + (1 - tau) * theta_TAR after *every* gradient step (the thesis'
     "(1 + tau)" in Algorithm 2 is a typo), copying the normaliser statistics too.
 
-    Defaults are chosen for a generic continuous-control task of a few 1e4 steps (they make
-    ``NAF("MlpPolicy", "Pendulum-v1")`` learn like SB3's TD3); the thesis' own values (Table 9.1:
+    Defaults are chosen for a generic continuous-control task of a few 1e4 steps: on Pendulum-v1,
+    15k steps, 3 seeds, ``NAF("MlpPolicy", "Pendulum-v1")`` evaluates at -161 against TD3's -144
+    with the same network and batch (benchmarks/bench_naf_pendulum.py); the thesis' own values (Table 9.1:
     lr 1e-3, gamma 0.99, tau 1e-3, OU noise of scale 1 and decay 0.01) come from ``selfconf.config.NAFCfg``.
 
-    Speed: one gradient step of a (256, 256) network costs well under a millisecond on one CPU core
-    when torch uses one thread; ``torch.set_num_threads(1)`` is the caller's business (several
-    threads are slower for networks this small and break run-to-run equality across machines).
+    Speed: one gradient step of a (256, 256) network, batch 128, 22-dim observation, 6-dim action
+    costs about 3 ms on one (shared, loaded) CPU core, so 198k steps with one update each take
+    ~10-15 min; ``torch.set_num_threads(1)`` is the caller's business (more threads do not help
+    networks this small and make runs compete for cores).
 
     :param policy: the policy model to use ("MlpPolicy" or ``NAFPolicy``)
     :param env: the environment to learn from (if registered in Gym, can be str)
