@@ -14,9 +14,9 @@ ch5:
     profiles: {qdd_max: [0.5, 12.2]}
     sensitivity: {J_m_scale: [2.0]}
 ch9:
-  episodes: 2
+  episodes: 3
   resume_every: 1
   seeds: [0]
-  env: {n_steps: 30}
+  env: {n_steps: 20}
   naf: {net_arch: [32, 32], batch_size: 16, buffer_size: 1000, learning_starts: 10}
   eval: {n_sims: 2, checkpoint_every: 1, converged_after: 1}

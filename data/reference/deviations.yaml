@@ -82,3 +82,53 @@
   thesis: "x0 and the perturbation of Fig 5.1 are not given."
   choice: "x0 = (1, 0), no perturbation, relay gain K = 1 of (5.4)."
   params: [ch5.smc]
+- id: D9.1
+  topic: Simulator and arm model (Sec 9.3)
+  thesis: "V-Rep with the ODE engine at 200 Hz and the vendor's Comau Smart3-S2 model; only the planar identified model (l1, l2, l3, Table A.1) is public."
+  choice: "MuJoCo 4.0.1 through dm_control, physics at 200 Hz; a 6-DoF MJCF arm built around l1 = 0.65, l2 = 0.6576 (0.65 forearm + 0.10 elbow offset), l3 = 0.34 m with a 0.15 m shoulder offset; joint ranges, speeds and torque limits from a public Smart S2 controller table (not a Comau datasheet); masses ours; shoulder height 0.695 m (ours) so that the home end-effector is 0.60 m from the line centre. Full table in selfconf/robots/comau_smart3.py."
+  params: [ch9.env, ch9.scene]
+- id: D9.2
+  topic: Low-level velocity loop (Sec 9.2.2)
+  thesis: "Near-perfect tracking of the joint-velocity references by the robot's own controller, at maximum torque."
+  choice: "A MuJoCo velocity actuator per joint with gain velocity_gain x M_ii(q) (pose-scheduled), torque-limited; 190 1/s, which keeps velocity_gain x dt < 1 so a saturated substep cannot overshoot. Joints reach feasible references within 5% in one 50 ms step (tested)."
+  params: [ch9.env.velocity_gain]
+- id: D9.3
+  topic: Collisions with the obstacle
+  thesis: "The sphere is collidable: the physics engine handles the contact."
+  choice: "Contacts disabled: the collision geometry (7 capsules) serves distance queries only (mj_geomDistance), the arm passes through the sphere, and a collision is d_O <= 0 (penalised by R_O = 1). The obstacle is a kinematic (mocap) body."
+  params: []
+- id: D9.4
+  topic: Scene placement (Figure 9.3)
+  thesis: "Line 2.25 x 0.4 m at 0.875 m height in front of the robot; obstacle path of 2.25 m between robot and target; no coordinates."
+  choice: "Line centre at x = 0.95 m; obstacle path along y at x = 0.55 m, z = 1.05 m, passing under the home forearm; deterministic obstacle starts at the -y end."
+  params: [ch9.scene.line_x, ch9.scene.path_x, ch9.scene.path_z]
+- id: D9.5
+  topic: Random obstacle motion (Cases 2, 4)
+  thesis: "The sphere can change direction at any time or stop for an interval of time."
+  choice: "Per control step: reverse with probability 0.02; stop with probability 0.01 for 5-30 steps."
+  params: [ch9.scene.obstacle_motion]
+- id: D9.6
+  topic: Exploration noise (Table 9.1)
+  thesis: "Ornstein-Uhlenbeck, scale 1, decay factor 0.01; the decay law and the OU parameters are not given."
+  choice: "scale_e = (1 - 0.01)^e at episode e; OU theta = 0.15, sigma = 0.2 (DDPG paper), dt = 1 control step, in the scaled action space [-1, 1] (mapped to +- the joint speed limits)."
+  params: [ch9.naf.noise_scale, ch9.naf.noise_decay, ch9.naf.noise_theta, ch9.naf.noise_sigma]
+- id: D9.7
+  topic: NAF network and batch (Algorithm 2)
+  thesis: "No network size, batch size, warm-up, replay capacity or gradient clipping given; 'normalize the mini batch'."
+  choice: "Two hidden layers of 256 (ReLU) shared by V, mu and L; batch 128; 1000 warm-up steps of uniform random actions; a replay buffer holding a whole training (200,000); gradient-norm clip 10; one gradient step per environment step; observations normalised by running statistics updated from each sampled minibatch (saved with the network)."
+  params: [ch9.naf]
+- id: D9.8
+  topic: Reward scale
+  thesis: "Rewards (9.6) of O(1e3-1e4) per step enter the Q target as they are."
+  choice: "The Q target uses 1e-3 x r (rewards and reported returns stay in the thesis' units): Q-values of O(1e5) would saturate the tanh of mu and make the regression ill-conditioned."
+  params: [ch9.naf.reward_scale]
+- id: D9.9
+  topic: Seeds and intervals (Table 9.2)
+  thesis: "One training per case; Case 1 is deterministic, Cases 2-4 average 30 test simulations."
+  choice: "Three seeds per case; every case tested on 30 simulations (scenes seeded 10000-10029, common to every run and checkpoint); mean with a stratified bootstrap 95% interval (seeds, then tests)."
+  params: [ch9.seeds, ch9.eval]
+- id: D9.10
+  topic: Figure 9.10 frames
+  thesis: "V-Rep screenshots."
+  choice: "Offscreen EGL renders of the first test simulation of the Case 4 seed-0 policy at 0, 3, ..., 15 s; where EGL is unavailable the figure says so."
+  params: []
