@@ -394,3 +394,21 @@ def test_learns_scalar_lqr_gain():
     x = np.linspace(-1.5, 1.5, 7, dtype=np.float32)[:, None]
     u, _ = model.predict(x, deterministic=True)
     assert np.allclose(u, -k * x, atol=0.12), (u.ravel(), (-k * x).ravel())
+
+
+def test_callback_sees_per_episode_loss():
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class EpisodeLoss(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.losses: list[float] = []
+
+        def _on_step(self) -> bool:
+            if self.locals["dones"][0]:
+                self.losses.append(self.model.last_train_loss)
+            return True
+
+    cb = EpisodeLoss()
+    _pendulum().learn(400, callback=cb)
+    assert len(cb.losses) == 2 and all(np.isfinite(cb.losses))
