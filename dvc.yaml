@@ -181,6 +181,7 @@ stages:
     cmd: python pipeline/ch9_train.py --case ${item.case} --seed ${item.seed}
     deps:
       - pipeline/ch9_train.py
+      - pipeline/_run_args.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
       - selfconf/rl/noise.py
@@ -209,6 +210,7 @@ stages:
     cmd: python pipeline/ch9_eval.py --case ${item.case} --seed ${item.seed}
     deps:
       - pipeline/ch9_eval.py
+      - pipeline/_run_args.py
       - ${data_dir}/ch9/train/${item.case}_s${item.seed}
       - selfconf/rl/evaluation.py
       - selfconf/rl/naf.py
@@ -260,6 +262,7 @@ stages:
     cmd: python pipeline/ch9_render.py --case ${ch9.checkpoint_case} --seed ${ch9.seeds[0]}
     deps:
       - pipeline/ch9_render.py
+      - pipeline/_run_args.py
       - ${data_dir}/ch9/train/${ch9.checkpoint_case}_s${ch9.seeds[0]}
       - selfconf/rl/training.py
       - selfconf/envs

@@ -9,21 +9,15 @@ per-step distances of the final policy's tests in ``.npz``.
 
 from __future__ import annotations
 
-import argparse
+from _run_args import parse_run
 
-from selfconf.config import load_params
 from selfconf.rl.evaluation import evaluate_run
 from selfconf.rl.training import RunPaths
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--params", default="params.yaml")
-    ap.add_argument("--case", required=True)
-    ap.add_argument("--seed", type=int, required=True)
-    args = ap.parse_args(argv)
-    cfg = load_params(args.params)
-    evaluate_run(cfg.ch9, RunPaths(cfg.data_dir, args.case, args.seed), progress=True)
+    p, case, seed = parse_run(__doc__, argv)
+    evaluate_run(p.ch9, RunPaths(p.data_dir, case, seed), progress=True)
 
 
 if __name__ == "__main__":

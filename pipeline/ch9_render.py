@@ -9,7 +9,6 @@ says so instead of showing frames and the stage still succeeds: nothing downstre
 
 from __future__ import annotations
 
-import argparse
 import os
 import subprocess
 import sys
@@ -27,7 +26,8 @@ def _egl_works() -> str | None:
 _NO_GL = _egl_works()
 os.environ["MUJOCO_GL"] = "disable" if _NO_GL else "egl"
 
-from selfconf.config import load_params  # noqa: E402
+from _run_args import parse_run  # noqa: E402
+
 from selfconf.report import figures_ch9 as F  # noqa: E402
 from selfconf.report.plotting import figure_path  # noqa: E402
 from selfconf.rl.training import WEIGHTS, RunPaths, load_agent  # noqa: E402
@@ -37,19 +37,14 @@ FRAME_STEPS = (0, 60, 120, 180, 240, 300)
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--params", default="params.yaml")
-    ap.add_argument("--case", required=True)
-    ap.add_argument("--seed", type=int, required=True)
-    args = ap.parse_args(argv)
-    p = load_params(args.params)
+    p, case, seed = parse_run(__doc__, argv)
     cfg = p.ch9
     path = figure_path(p.figures_dir, "9.10")
     if _NO_GL:
         print(f"Figure 9.10 not rendered: offscreen EGL unavailable here ({_NO_GL})")
         F.fig_unavailable(path, "Fig 9.10 not rendered here: offscreen EGL unavailable")
         return
-    model, make_env = load_agent(cfg, args.case, RunPaths(p.data_dir, args.case, args.seed).train / WEIGHTS, args.seed)
+    model, make_env = load_agent(cfg, case, RunPaths(p.data_dir, case, seed).train / WEIGHTS, seed)
     env = make_env(cfg.eval.seed_offset)
     obs, _ = env.reset(seed=cfg.eval.seed_offset)
     steps = [s for s in FRAME_STEPS if s < cfg.env.n_steps]
@@ -59,7 +54,7 @@ def main(argv=None):
             frames.append(env.dm_env.physics.render(height=240, width=320, camera_id="overview"))
         obs, *_ = env.step(model.predict(obs, deterministic=True)[0])
     F.fig_frames(frames, [s * cfg.env.control_dt for s in steps], path,
-                 f"Fig 9.10: test episode of the {args.case} policy (seed {args.seed})")
+                 f"Fig 9.10: test episode of the {case} policy (seed {seed})")
 
 
 if __name__ == "__main__":

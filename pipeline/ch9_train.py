@@ -10,22 +10,16 @@ to ``<data_dir>/ch9/timings/`` (never hashed).
 
 from __future__ import annotations
 
-import argparse
+from _run_args import parse_run
 
-from selfconf.config import load_params
 from selfconf.rl.training import RunPaths, train
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--params", default="params.yaml")
-    ap.add_argument("--case", required=True)
-    ap.add_argument("--seed", type=int, required=True)
-    args = ap.parse_args(argv)
-    cfg = load_params(args.params)
-    paths = RunPaths(cfg.data_dir, args.case, args.seed)
-    train(cfg.ch9, args.case, args.seed, paths.train, paths.models, paths.work,
-          save_checkpoints=args.case == cfg.ch9.checkpoint_case, timings_path=paths.timings)
+    p, case, seed = parse_run(__doc__, argv)
+    paths = RunPaths(p.data_dir, case, seed)
+    train(p.ch9, case, seed, paths.train, paths.models, paths.work,
+          save_checkpoints=case == p.ch9.checkpoint_case, timings_path=paths.timings)
 
 
 if __name__ == "__main__":
