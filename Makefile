@@ -29,8 +29,14 @@ repro: $(STAMP)
 test: $(STAMP)
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python -m pytest -q
 
+# The benchmarks' peers come from the optional `bench` extra, constrained to requirements.lock so that
+# nothing the runtime pins is moved.
 bench: $(STAMP)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -c requirements.lock -e ".[bench]"
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_ism_core.py
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_env.py
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_naf_pendulum.py
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_naf_peers.py
 
 clean-venv:
 	rm -rf $(VENV)
