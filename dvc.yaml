@@ -174,6 +174,9 @@ stages:
       - ${figures_dir}/fig_9_2.png:
           cache: false
 
+  # The expensive Chapter 9 stages track exact files, not folders or config.py: every ch9 knob is
+  # written out in params.yaml (tracked below), so a new chapter's code or config section does not
+  # retrain them.
   ch9_train:
     matrix:
       case: [case1, case2, case3, case4, case2_random_init, case4_random_init]
@@ -186,10 +189,10 @@ stages:
       - selfconf/rl/policies.py
       - selfconf/rl/noise.py
       - selfconf/rl/training.py
-      - selfconf/envs
+      - selfconf/envs/reward.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
       - selfconf/robots/comau_smart3.py
-      - selfconf/config.py
-      - selfconf/io.py
     params:
       - ch9.episodes
       - ch9.checkpoint_case
@@ -216,11 +219,17 @@ stages:
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
       - selfconf/rl/training.py
-      - selfconf/envs
+      - selfconf/envs/reward.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
       - selfconf/robots/comau_smart3.py
-      - selfconf/config.py
-      - selfconf/io.py
     params:
+      - ch9.episodes
+      - ch9.reward
+      - ch9.scene
+      - ch9.env
+      - ch9.naf
+      - ch9.cases.${item.case}
       - ch9.eval.n_sims
       - ch9.eval.seed_offset
     outs:
@@ -265,7 +274,9 @@ stages:
       - pipeline/_run_args.py
       - ${data_dir}/ch9/train/${ch9.checkpoint_case}_s${ch9.seeds[0]}
       - selfconf/rl/training.py
-      - selfconf/envs
+      - selfconf/envs/reward.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
       - selfconf/robots/comau_smart3.py
       - selfconf/report/figures_ch9.py
     params:

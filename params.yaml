@@ -100,13 +100,13 @@ ch9:                       # Chapter 9: end-to-end collision avoidance with NAF 
     learning_rate: 1.0e-3
     gamma: 0.99
     tau: 1.0e-3
-    net_arch: [256, 256]     # ours
+    net_arch: [128, 128]     # ours
     batch_size: 128          # ours
     buffer_size: 200000      # a whole training: 550 x 360 transitions
     learning_starts: 1000    # ours
     gradient_steps: 1
     max_grad_norm: 10.0      # ours
-    reward_scale: 1.0e-3     # ours
+    reward_scale: 1.0e-4     # ours: Q targets of O(1) where rewards (9.6) are O(1e3-1e4) per step
     normalize_input: true
     noise_scale: 1.0
     noise_decay: 0.01

@@ -383,13 +383,13 @@ class NAFCfg(Strict):
     learning_rate: PosFloat = 1.0e-3  #: eta, Table 9.1
     gamma: Annotated[float, Field(gt=0, lt=1)] = 0.99  #: Table 9.1
     tau: Annotated[float, Field(gt=0, le=1)] = 1.0e-3  #: Table 9.1
-    net_arch: tuple[PosInt, ...] = (256, 256)
+    net_arch: tuple[PosInt, ...] = (128, 128)
     batch_size: PosInt = 128
     buffer_size: PosInt = 200_000  #: holds a whole training (550 x 360 = 198,000 transitions)
     learning_starts: Annotated[int, Field(ge=0)] = 1000
     gradient_steps: PosInt = 1  #: per environment step
     max_grad_norm: PosFloat = 10.0
-    reward_scale: PosFloat = 1.0e-3  #: rewards of (9.6) are O(1e3) per step (ours)
+    reward_scale: PosFloat = 1.0e-4  #: rewards of (9.6) are O(1e3-1e4) per step (ours)
     normalize_input: bool = True  #: 'normalize the mini batch', Algorithm 2
     noise_scale: NonNegFloat = 1.0  #: Table 9.1
     noise_decay: Annotated[float, Field(ge=0, lt=1)] = 0.01  #: per episode, Table 9.1

@@ -115,12 +115,12 @@
 - id: D9.7
   topic: NAF network and batch (Algorithm 2)
   thesis: "No network size, batch size, warm-up, replay capacity or gradient clipping given; 'normalize the mini batch'."
-  choice: "Two hidden layers of 256 (ReLU) shared by V, mu and L; batch 128; 1000 warm-up steps of uniform random actions; a replay buffer holding a whole training (200,000); gradient-norm clip 10; one gradient step per environment step; observations normalised by running statistics updated from each sampled minibatch (saved with the network)."
+  choice: "Two hidden layers of 128 (ReLU) shared by V, mu and L (256 learned no better in 150-episode trials on Case 1 and ran 30% slower); batch 128; 1000 warm-up steps of uniform random actions; a replay buffer holding a whole training (200,000); gradient-norm clip 10; one gradient step per environment step; observations normalised by running statistics updated from each sampled minibatch (saved with the network)."
   params: [ch9.naf]
 - id: D9.8
   topic: Reward scale
   thesis: "Rewards (9.6) of O(1e3-1e4) per step enter the Q target as they are."
-  choice: "The Q target uses 1e-3 x r (rewards and reported returns stay in the thesis' units): Q-values of O(1e5) would saturate the tanh of mu and make the regression ill-conditioned."
+  choice: "The Q target uses 1e-4 x r (rewards and reported returns stay in the thesis' units). Unscaled Q-values of O(1e5-1e6) saturate the tanh of mu; in 150-episode trials on Case 1, 1e-3 left RMS(d_t) at 0.6-1.0 m while 1e-4 brought it to 0.3-0.4 m."
   params: [ch9.naf.reward_scale]
 - id: D9.9
   topic: Seeds and intervals (Table 9.2)
