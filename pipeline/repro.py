@@ -24,6 +24,7 @@ from pathlib import Path
 #: Matrix stages whose members are independent of each other, in dependency order.
 PARALLEL_GROUPS = ("ch9_train", "ch9_eval")
 LOG_DIR = Path("data/logs")
+COMMIT_TRIES = 12
 
 
 def _stages(group: str) -> list[tuple[str, str]]:
@@ -47,8 +48,11 @@ def _run(address: str, cmd: str) -> tuple[str, int, float]:
     t0 = time.perf_counter()
     with open(log, "w") as fh:
         rc = subprocess.run(cmd, shell=True, stdout=fh, stderr=subprocess.STDOUT).returncode
-    if rc == 0:
+    for _ in range(COMMIT_TRIES if rc == 0 else 0):  # another member may hold DVC's lock briefly
         rc = subprocess.run([sys.executable, "-m", "dvc", "commit", "-f", "-q", address]).returncode
+        if rc == 0:
+            break
+        time.sleep(5)
     return address, rc, time.perf_counter() - t0
 
 
