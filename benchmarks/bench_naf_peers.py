@@ -255,8 +255,9 @@ def print_table(title: str, res: dict, algos: list[str]) -> None:
         if "NAF" in algos:
             # Rewards are negative on both tasks: ratio > 1 is a peer *worse* than NAF by that factor.
             print(f"{'  ratio to NAF':24s}" + "".join(f"{res[a][key] / res['NAF'][key]:12.2f}" for a in algos))
-    print(f"{'per-seed final reward':24s}" + "".join(
-        f"{' / '.join(f'{v:.3g}' for v in res[a]['per_seed']):>{max(12, 1)}s}" for a in algos))
+    for a in algos:
+        print(f"  per-seed final reward {a:9s}: " + ", ".join(f"{v:.4g}" for v in res[a]["per_seed"]))
+    print("  (rewards are negative: a reward ratio above 1 is a peer worse than NAF by that factor)")
 
 
 def main() -> None:
