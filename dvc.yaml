@@ -302,6 +302,7 @@ stages:
       - ${metrics_dir}/ch5_adrc.json
       - ${metrics_dir}/ch5_sensitivity.json
       - ${metrics_dir}/ch9.json
+      - benchmarks/results/naf_peers.json
     params:
       - report
       - metrics_dir
