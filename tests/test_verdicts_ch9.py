@@ -85,6 +85,9 @@ def test_c9_8_needs_a_fall(tmp_path):
     flat = _metrics(**{"checkpoints/spearman_rms_dt": 0.3, "checkpoints/spearman_collisions": 0.2,
                        "checkpoints/last_third": {"rms_dt_m": 0.5, "collisions": 20.0}})
     assert _judge(tmp_path, "C9.8", flat).verdict == "not reproduced"
+    never = _metrics(**{"checkpoints/spearman_collisions": None})  # no collision at any checkpoint
+    res = _judge(tmp_path, "C9.8", never)
+    assert res.verdict == "partly reproduced" and "n/a (constant)" in res.why
 
 
 def test_c9_9(tmp_path):

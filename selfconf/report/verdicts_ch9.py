@@ -79,7 +79,8 @@ def c9_learn(metrics: Metrics, spec: dict) -> ClaimResult:
             continue
         L = cases[case]["learn"]
         rises = all(b > a for a, b in zip(L["reward_first"], L["reward_last"]))
-        drops = all(lo < LOSS_DROP * hi for lo, hi in zip(L["loss_last"], L["loss_peak"]))
+        drops = all(lo is not None and hi is not None and lo < LOSS_DROP * hi  # None: no update logged
+                    for lo, hi in zip(L["loss_last"], L["loss_peak"]))
         checks += [(f"{case} reward rises", rises), (f"{case} loss falls below {LOSS_DROP:g} x peak", drops)]
         first = sum(L["reward_first"]) / len(L["reward_first"])
         last = sum(L["reward_last"]) / len(L["reward_last"])
@@ -119,10 +120,16 @@ def c9_8(metrics: Metrics, spec: dict) -> ClaimResult:
     if not ck or "spearman_rms_dt" not in ck:
         return ClaimResult("-", "not yet run", "fewer than three checkpoints")
     f, l = ck["first_third"], ck["last_third"]
+
+    def falls(key: str, label: str) -> tuple[str, bool]:
+        rho = ck[key]  # None: a constant series (e.g. never a collision), so no trend
+        return (f"{label} rank corr {'n/a (constant)' if rho is None else f'{rho:+.2f}'} < 0",
+                rho is not None and rho < 0)
+
     checks = [
-        (f"RMS(d_t) rank corr {ck['spearman_rms_dt']:+.2f} < 0", ck["spearman_rms_dt"] < 0),
+        falls("spearman_rms_dt", "RMS(d_t)"),
         (f"RMS(d_t) {fmt(f['rms_dt_m'])} -> {fmt(l['rms_dt_m'])} m", l["rms_dt_m"] < f["rms_dt_m"]),
-        (f"collisions rank corr {ck['spearman_collisions']:+.2f} < 0", ck["spearman_collisions"] < 0),
+        falls("spearman_collisions", "collisions"),
         (f"collisions {fmt(f['collisions'])} -> {fmt(l['collisions'])}", l["collisions"] < f["collisions"]),
     ]
     return checks_result(checks, f"{len(ck['episode'])} checkpoints, first -> last third")
