@@ -70,6 +70,10 @@ def case_metrics(runs: list[dict], cfg: Ch9Cfg) -> dict:
         "test_collisions": int(sum(np.sum(t["collisions"]) for t in tests)),
         "test_sims_with_collision": int(sum(np.sum(np.asarray(t["collisions"]) > 0) for t in tests)),
         "test_sims": int(sum(len(t["collisions"]) for t in tests)),
+        "test_reward_terms": {  # what the test episodes' reward is made of: c_i x episode sum of R_i
+            name: float(np.mean([c * np.mean(t[f"sum_{term}"]) for t in tests]))
+            for name, term, c in (("tracking_c1_RT", "R_T", cfg.reward.c1), ("action_c2_RA", "R_A", cfg.reward.c2),
+                                  ("obstacle_c3_RO", "R_O", cfg.reward.c3))},
         "train_collisions_late": float(np.mean([np.sum(_col(r["episodes"], "collisions")[after:]) for r in runs])),
         "learn": {
             "edge_episodes": edge,

@@ -189,8 +189,11 @@ def table_9_2(thesis: dict, ch9: dict) -> list[str]:
         if got is None:
             continue
         r, d = got["reward_converged"], got["rms_dt_m"]
+        t = got.get("test_reward_terms")
+        split = "–" if t is None else " / ".join(fmt(-t[k]) for k in ("tracking_c1_RT", "action_c2_RA", "obstacle_c3_RO"))
         rows.append([case, compare(thesis["reward"][case], r["mean"]), f"[{fmt(r['ci95'][0])}, {fmt(r['ci95'][1])}]",
                      compare(thesis["rms_dt_m"][case], d["mean"]), f"[{fmt(d['ci95'][0])}, {fmt(d['ci95'][1])}]",
-                     f"{got['test_sims_with_collision']}/{got['test_sims']}"])
-    header = ["case", "R", "R 95% CI", "RMS(d_t) (m)", "RMS 95% CI", "test sims with a collision"]
+                     f"{got['test_sims_with_collision']}/{got['test_sims']}", fmt(got["test_reward"]["mean"]), split])
+    header = ["case", "R", "R 95% CI", "RMS(d_t) (m)", "RMS 95% CI", "test sims with a collision",
+              "test reward", "test reward: c1 R_T / c2 R_A / c3 R_O"]
     return table(header, rows) + ["", f"Seeds: {ch9['seeds']}; {ch9['n_sims']} test simulations per seed."]

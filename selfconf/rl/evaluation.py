@@ -21,7 +21,8 @@ def rollouts(predict: Callable[[np.ndarray], np.ndarray], make_env: Callable[[in
     """Run one episode per seed with ``predict`` (batch of observations -> batch of actions).
 
     Returns per simulation: ``reward`` (total), ``rms_dt`` (RMS of the end-effector to target
-    distance d_t over the episode, m), ``collisions`` (steps with d_O <= 0), ``min_d_obstacle`` (m);
+    distance d_t over the episode, m), ``collisions`` (steps with d_O <= 0), ``min_d_obstacle`` (m),
+    ``sum_R_T`` / ``sum_R_A`` / ``sum_R_O`` (episode sums of the unweighted terms of Eq. 9.6);
     with ``trace`` also ``d_target`` and ``d_obstacle`` per step, shape (n_sims, n_steps), and the
     observations the policy acted on, shape (n_sims, n_steps, obs_dim).
     """
@@ -29,6 +30,7 @@ def rollouts(predict: Callable[[np.ndarray], np.ndarray], make_env: Callable[[in
     obs = np.stack([env.reset(seed=int(s))[0] for env, s in zip(envs, seeds)])
     n = len(envs)
     ret = np.zeros(n)
+    terms = np.zeros((n, 3))  # per-simulation sums of the unweighted R_T, R_A, R_O of (9.6)
     d_t, d_o, seen = [], [], [obs.copy()]
     done = np.zeros(n, dtype=bool)
     while not done.all():
@@ -40,6 +42,7 @@ def rollouts(predict: Callable[[np.ndarray], np.ndarray], make_env: Callable[[in
             o, r, term, trunc, info = env.step(actions[i])
             obs[i] = o
             ret[i] += r
+            terms[i] += (info["R_T"], info["R_A"], info["R_O"])
             rows_t[i], rows_o[i] = info["d_target"], info["d_obstacle"]
             done[i] = term or trunc
         d_t.append(rows_t)
@@ -52,6 +55,7 @@ def rollouts(predict: Callable[[np.ndarray], np.ndarray], make_env: Callable[[in
         "rms_dt": np.sqrt(np.nanmean(d_t**2, axis=1)),
         "collisions": np.sum(d_o <= 0.0, axis=1).astype(float),
         "min_d_obstacle": np.nanmin(d_o, axis=1),
+        "sum_R_T": terms[:, 0], "sum_R_A": terms[:, 1], "sum_R_O": terms[:, 2],
     }
     if trace:
         out["d_target"], out["d_obstacle"] = d_t, d_o
