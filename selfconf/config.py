@@ -224,6 +224,10 @@ class ControllerCfg(Strict):
     friction_model_error: Annotated[float, Field(ge=0, le=1)] = 0.0
     switching: SwitchingCfg
     adrc: ADRCCfg = ADRCCfg()
+    #: On a switch the entering structure starts with Sigma = 0 and, if True, an estimate chosen so
+    #: that the torque is continuous (bumpless transfer, ours); if False, with a zero estimate, as at
+    #: t = 0 (the torque then jumps: the peaks of Fig 6.6).
+    bumpless: bool = True
 
     @model_validator(mode="after")
     def _lengths(self) -> "ControllerCfg":

@@ -73,63 +73,73 @@ def _input_weight(sigma, dec_torque, m):
     return 1.0
 
 
+#: Entries of the integer state ``F``: active structure, entering flag, first-step flag, switches so far.
+F_SIGMA, F_ENTERING, F_FIRST, F_NSW = range(4)
+#: Names of the kernel state's arrays, in the order of :func:`new_state`'s tuple.
+STATE_FIELDS = ("q", "qd", "qdd", "tau", "tau_prev", "v", "phi", "Sig", "s", "z1", "z2", "z3", "u1",
+                "t_last", "F")
+#: Accumulators of :func:`run_segment` (each (n,) except cnt (2,)): sums over the steps run of
+#: e^2, tau^2, eta^2 while decentralized / centralized, e_dot^2, e_ddot^2 (e_ddot = qdd* - qdd).
+ACC_FIELDS = ("e2", "tau2", "eta1", "eta2", "ed2", "edd2", "cnt", "max_Sigma", "max_Sigma_after")
+
+
 @njit(cache=True)
-def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qdr, qddr, dt,
-                  dec_K, dec_KP, dec_KD, cen_K, cen_KP, cen_KD, lam, mu, dec_torque, fric_scale,
-                  P_up, P_down, T_dw, sigma0, mode, method, w_dec, w_cen, t_transient, log_every):
-    n_steps, n = qr.shape
-    n_log = (n_steps + log_every - 1) // log_every
-    L_t = np.zeros(n_log)
-    L_sigma = np.zeros(n_log)
-    L_J = np.zeros(n_log)
-    L = np.zeros((12, n_log, n))  # order of LOG_SIGNALS
+def new_state(n, q0, qd0, sigma0):
+    """Kernel state at q0, qd0 with structure ``sigma0`` about to enter: a tuple of arrays named by
+    :data:`STATE_FIELDS` (t_last: time of the last switch; F: the integer flags)."""
+    F = np.zeros(4, dtype=np.int64)
+    F[F_SIGMA] = sigma0
+    F[F_ENTERING] = 1  # first step of a structure: initialise Sigma (and, after a switch, the estimate)
+    F[F_FIRST] = 1
+    return (q0.copy(), qd0.copy(), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
+            np.zeros(n), np.zeros(n), q0.copy(), qd0.copy(), np.zeros(n), np.zeros(n), np.zeros(1), F)
 
-    acc_e2 = np.zeros(n)
-    acc_tau2 = np.zeros(n)
-    acc_eta1 = np.zeros(n)
-    acc_eta2 = np.zeros(n)
-    cnt = np.zeros(2)
-    max_Sigma = np.zeros(n)
-    max_Sigma_after = np.zeros(n)
-    sw_t = np.zeros(MAX_SWITCHES)
-    sw_to = np.zeros(MAX_SWITCHES, dtype=np.int64)
-    n_sw = 0
 
-    q = q0.copy()
-    qd = qd0.copy()
-    qdd = np.zeros(n)
+@njit(cache=True)
+def new_accumulators(n):
+    """Zeroed accumulators (:data:`ACC_FIELDS`)."""
+    return (np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(2),
+            np.zeros(n), np.zeros(n))
+
+
+@njit(cache=True)
+def run_segment(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, qr, qdr, qddr, dt,
+                dec_K, dec_KP, dec_KD, cen_K, cen_KP, cen_KD, lam, mu, dec_torque, fric_scale,
+                P_up, P_down, T_dw, mode, method, w_dec, w_cen, t_transient, bumpless,
+                st, acc, k0, k1, log_every, L_t, L_sigma, L_J, L, sw_t, sw_to):
+    """Advance the closed loop over reference steps k0 <= k < k1 from state ``st``
+    (:func:`new_state`, updated in place), adding to the accumulators ``acc`` and writing the logs
+    of the steps with k % log_every == 0 at row k // log_every - k0 // log_every of L_* (sized
+    for the segment by the caller).
+
+    The structure is F[F_SIGMA]; with ``mode == MODE_SWITCHED`` the switching block (5.37) may
+    change it after each step (recorded in sw_t, sw_to); other modes keep it. A caller that sets
+    F[F_SIGMA] itself between segments also sets F[F_ENTERING] = 1 (a switch).
+    Returns J (5.36) of the last step.
+    """
+    n = qr.shape[1]
+    (q, qd, qdd, tau, tau_prev, v, phi, Sig, s, z1, z2, z3, u1, t_last_arr, F) = st
+    (acc_e2, acc_tau2, acc_eta1, acc_eta2, acc_ed2, acc_edd2, cnt, max_Sigma, max_Sigma_after) = acc
     B = np.zeros((n, n))
     dB = np.zeros((n, n, n))
     g = np.zeros(n)
     C = np.zeros((n, n))
     Bp = np.zeros((n, n))
     Bh = np.zeros((n, n))
-    tau = np.zeros(n)
-    tau_prev = np.zeros(n)
     rhs = np.zeros(n)
     tmp = np.zeros(n)
     acc_cmd = np.zeros(n)
     nh = np.zeros(n)
     m_dec = np.zeros(n)
-    v = np.zeros(n)       # filtered equivalent control (ISM) or -z3 (ADRC): the estimate
-    phi = np.zeros(n)
-    Sig = np.zeros(n)
-    s = np.zeros(n)
-    z1 = q0.copy()
-    z2 = qd0.copy()
-    z3 = np.zeros(n)
-    u1 = np.zeros(n)
+    sigma = F[F_SIGMA]
+    entering = F[F_ENTERING] == 1
+    first = F[F_FIRST] == 1
+    t_last = t_last_arr[0]
+    n_sw = F[F_NSW]
+    r0 = k0 // log_every
+    J = 0.0
 
-    sigma = sigma0
-    if mode == MODE_DEC:
-        sigma = 1
-    elif mode == MODE_CEN:
-        sigma = 2
-    t_last = 0.0
-    entering = True  # first step of a structure: initialise Sigma (and, after a switch, bumpless v)
-    first = True
-
-    for k in range(n_steps):
+    for k in range(k0, k1):
         t = k * dt
         link_terms(robot, rp, q, B, dB, g)
         coriolis_from_mass(dB, qd, C)
@@ -160,7 +170,7 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
                 phi[i] = -s[i]
                 z1[i] = q[i]
                 z2[i] = qd[i]
-            if not first:  # bumpless transfer: choose the estimate so that tau is continuous
+            if not first and bumpless:  # bumpless transfer: choose the estimate so that tau is continuous
                 if sigma == 2:
                     for i in range(n):
                         tmp[i] = tau_prev[i] - nh[i]
@@ -177,6 +187,10 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
                     else:
                         v[i] = acc_cmd[i] - u0
                         z3[i] = u0 - acc_cmd[i]
+            elif not first:  # no bumpless transfer: the entering structure starts afresh, as at t = 0
+                for i in range(n):
+                    v[i] = 0.0
+                    z3[i] = 0.0
             entering = False
             first = False
 
@@ -219,7 +233,9 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
         # ---------------------------------------------------------------- logging & accumulators
         for i in range(n):
             e = qr[k, i] - q[i]
+            ed = qdr[k, i] - qd[i]
             acc_e2[i] += e * e
+            acc_ed2[i] += ed * ed
             acc_tau2[i] += tau[i] * tau[i]
             if sigma == 1:
                 acc_eta1[i] += v[i] * v[i]
@@ -234,7 +250,7 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
         cnt[sigma - 1] += 1.0
 
         if k % log_every == 0:
-            r = k // log_every
+            r = k // log_every - r0
             L_t[r] = t
             L_sigma[r] = sigma
             L_J[r] = J
@@ -277,9 +293,12 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
             tmp[i] = tau[i] - rhs[i]
         solve_spd(Bp, tmp, qdd)
 
+        for i in range(n):
+            edd = qddr[k, i] - qdd[i]
+            acc_edd2[i] += edd * edd
         if k % log_every == 0:
             for i in range(n):
-                L[2, k // log_every, i] = qdd[i]
+                L[2, k // log_every - r0, i] = qdd[i]
 
         for i in range(n):
             qd[i] += dt * qdd[i]
@@ -287,7 +306,7 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
             tau_prev[i] = tau[i]
 
         # ---------------------------------------------------------------- switching block (5.37)
-        if mode == MODE_SWITCHED and k < n_steps - 1 and (t + dt) - t_last >= T_dw - 1e-12:
+        if mode == MODE_SWITCHED and k < qr.shape[0] - 1 and (t + dt) - t_last >= T_dw - 1e-12:
             new = sigma
             if sigma == 1 and J > P_up:
                 new = 2
@@ -302,6 +321,43 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
                     sw_to[n_sw] = new
                     n_sw += 1
 
+
+    F[F_SIGMA] = sigma
+    F[F_ENTERING] = 1 if entering else 0
+    F[F_FIRST] = 1 if first else 0
+    F[F_NSW] = n_sw
+    t_last_arr[0] = t_last
+    return J
+
+
+@njit(cache=True)
+def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qdr, qddr, dt,
+                  dec_K, dec_KP, dec_KD, cen_K, cen_KP, cen_KD, lam, mu, dec_torque, fric_scale,
+                  P_up, P_down, T_dw, sigma0, mode, method, w_dec, w_cen, t_transient, log_every,
+                  bumpless):
+    """The whole reference in one segment (:func:`run_segment`), logs every ``log_every`` steps."""
+    n_steps, n = qr.shape
+    n_log = (n_steps + log_every - 1) // log_every
+    L_t = np.zeros(n_log)
+    L_sigma = np.zeros(n_log)
+    L_J = np.zeros(n_log)
+    L = np.zeros((12, n_log, n))  # order of LOG_SIGNALS
+    sw_t = np.zeros(MAX_SWITCHES)
+    sw_to = np.zeros(MAX_SWITCHES, dtype=np.int64)
+    sigma = sigma0
+    if mode == MODE_DEC:
+        sigma = 1
+    elif mode == MODE_CEN:
+        sigma = 2
+    st = new_state(n, q0, qd0, sigma)
+    acc = new_accumulators(n)
+    run_segment(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, qr, qdr, qddr, dt,
+                dec_K, dec_KP, dec_KD, cen_K, cen_KP, cen_KD, lam, mu, dec_torque, fric_scale,
+                P_up, P_down, T_dw, mode, method, w_dec, w_cen, t_transient, bumpless,
+                st, acc, 0, n_steps, log_every, L_t, L_sigma, L_J, L, sw_t, sw_to)
+    q = st[0]
+    n_sw = st[14][F_NSW]
+    (acc_e2, acc_tau2, acc_eta1, acc_eta2, acc_ed2, acc_edd2, cnt, max_Sigma, max_Sigma_after) = acc
     final_err = np.zeros(n)
     for i in range(n):
         final_err[i] = abs(qr[n_steps - 1, i] - q[i])
@@ -386,7 +442,8 @@ def simulate(robot, ctrl, reference: Reference, dt: float, q0, *, k_r=None, k_r_
         f(ctrl.S_lambda), float(ctrl.mu), ctrl.dec_domain == "torque", 1.0 - ctrl.friction_model_error,
         float(ctrl.switching.P_up), float(ctrl.switching.P_down), float(ctrl.switching.T_dw),
         int(ctrl.switching.sigma0), MODES[mode], METHOD_ISM if method == "ism" else METHOD_ADRC,
-        float(ctrl.adrc.omega_o_dec), float(ctrl.adrc.omega_o_cen), float(t_transient), int(log_every))
+        float(ctrl.adrc.omega_o_dec), float(ctrl.adrc.omega_o_cen), float(t_transient), int(log_every),
+        bool(ctrl.bumpless))
     (L_t, L_sigma, L_J, L, e2, tau2, eta1, eta2, cnt, max_S, max_S_after, sw_t, sw_to, final_err) = out
     logs = {name: L[i] for i, name in enumerate(LOG_SIGNALS)}
     rms = lambda acc, c: (np.sqrt(acc / c).tolist() if c > 0 else None)  # noqa: E731

@@ -40,7 +40,7 @@ from stable_baselines3.common.logger import Logger
 from stable_baselines3.common.vec_env import DummyVecEnv
 from tqdm import tqdm
 
-from selfconf.config import Ch9Cfg, TaskCfg
+from selfconf.config import Ch9Cfg, NAFCfg, TaskCfg
 from selfconf.io import normalize_zip, save_npz, write_json
 from selfconf.rl.naf import NAF
 from selfconf.rl.noise import DecayingOUNoise
@@ -59,13 +59,15 @@ class RunPaths:
     data_dir: Path
     case: str
     seed: int
+    #: The chapter folder under ``data_dir`` (Chapter 6 runs are named after their cost).
+    chapter: str = "ch9"
 
     @property
     def name(self) -> str:
         return f"{self.case}_s{self.seed}"
 
     def _at(self, kind: str) -> Path:
-        return Path(self.data_dir) / "ch9" / kind / self.name
+        return Path(self.data_dir) / self.chapter / kind / self.name
 
     @property
     def train(self) -> Path:  # deterministic artifacts (DVC-cached)
@@ -124,7 +126,11 @@ def make_gym(cfg: Ch9Cfg, task: TaskCfg, seed: int) -> gym.Env:
 
 def make_agent(cfg: Ch9Cfg, env, seed: int) -> NAF:
     """NAF with the hyperparameters of ``cfg.naf`` (Table 9.1 + ours) on ``env``."""
-    n = cfg.naf
+    return make_naf(cfg.naf, env, seed)
+
+
+def make_naf(n: NAFCfg, env, seed: int) -> NAF:
+    """NAF with hyperparameters ``n`` and the decaying OU noise of Table 9.1 on ``env``."""
     action_dim = int(np.prod(env.action_space.shape))
     noise = DecayingOUNoise.for_action_dim(
         action_dim, sigma=n.noise_sigma, theta=n.noise_theta, scale=n.noise_scale,
@@ -196,10 +202,42 @@ def config_key(cfg: Ch9Cfg, case: str, seed: int) -> str:
     return hashlib.sha256(json.dumps(parts, sort_keys=True, default=list).encode()).hexdigest()[:16]
 
 
+class EpisodeStats:
+    """What a training logs per episode besides reward, mean loss and noise scale (one subclass
+    per task family): :meth:`add` sees each step's ``info``, :meth:`row` closes the episode."""
+
+    def reset(self) -> None:
+        raise NotImplementedError
+
+    def add(self, info: dict) -> None:
+        raise NotImplementedError
+
+    def row(self) -> dict:
+        raise NotImplementedError
+
+
+class ReachingStats(EpisodeStats):
+    """Chapter 9: RMS(d_t), collision count, minimum robot-obstacle distance."""
+
+    def reset(self) -> None:
+        self._d2, self._n, self._coll, self._min_do = 0.0, 0, 0, np.inf
+
+    def add(self, info: dict) -> None:
+        self._d2 += float(info["d_target"]) ** 2
+        self._n += 1
+        self._coll += int(bool(info["collision"]))
+        self._min_do = min(self._min_do, float(info["d_obstacle"]))
+
+    def row(self) -> dict:
+        return {"rms_dt": float(np.sqrt(self._d2 / self._n)), "collisions": self._coll,
+                "min_d_obstacle": self._min_do}
+
+
 class EpisodeLog(BaseCallback):
     """Per-episode statistics, checkpoints and the resume state of one training.
 
-    At every episode end it appends a row. Every ``checkpoint_every`` episodes (checkpoint weights,
+    At every episode end it appends a row (episode, reward, mean loss, the ``stats`` fields, noise
+    scale). Every ``checkpoint_every`` episodes (checkpoint weights,
     if asked) and every ``resume_every`` episodes (the full resume state) it writes at the start of
     the next step, after that step's gradient update. ``stop_after`` ends learning after that many episodes (what an
     interruption does; used by tests).
@@ -207,19 +245,22 @@ class EpisodeLog(BaseCallback):
 
     def __init__(self, out_dir: Path, work_dir: Path, key: str, seeder: EpisodeSeeding, episodes: int,
                  checkpoint_every: int, resume_every: int, save_checkpoints: bool, rows: list | None = None,
-                 stop_after: int | None = None, progress: bool = True, desc: str = ""):
+                 stop_after: int | None = None, progress: bool = True, desc: str = "",
+                 stats: EpisodeStats | None = None):
         super().__init__(verbose=0)
         self.out_dir, self.work_dir, self.key, self.seeder = out_dir, work_dir, key, seeder
         self.episodes, self.every, self.save_ckpt = episodes, checkpoint_every, save_checkpoints
         self.resume_every = resume_every
         self.rows = list(rows or [])
         self.stop_after, self.progress, self.desc = stop_after, progress, desc
+        self.stats = ReachingStats() if stats is None else stats
         self._pending = self._stopped = False
         self._reset_episode()
 
     def _reset_episode(self):
-        self._ret, self._d2, self._n, self._coll, self._min_do = 0.0, 0.0, 0, 0, np.inf
+        self._ret, self._n = 0.0, 0
         self._loss_sum, self._loss_n, self._scale = 0.0, 0, float("nan")
+        self.stats.reset()
 
     def _on_training_start(self) -> None:
         # SB3's learn() resets the noise once at start; the decay follows episodes, not learn() calls.
@@ -237,10 +278,8 @@ class EpisodeLog(BaseCallback):
         if self._n == 0:  # the scale this episode's noise was drawn with
             self._scale = float(self.model.action_noise.scale)
         self._ret += float(self.locals["rewards"][0])
-        self._d2 += float(info["d_target"]) ** 2
         self._n += 1
-        self._coll += int(bool(info["collision"]))
-        self._min_do = min(self._min_do, float(info["d_obstacle"]))
+        self.stats.add(info)
         loss = getattr(self.model, "last_train_loss", float("nan"))
         if self.model.num_timesteps > self.model.learning_starts and np.isfinite(loss):
             self._loss_sum += loss
@@ -250,8 +289,7 @@ class EpisodeLog(BaseCallback):
         self.rows.append({
             "episode": len(self.rows) + 1, "reward": self._ret,
             "loss": self._loss_sum / self._loss_n if self._loss_n else float("nan"),
-            "rms_dt": float(np.sqrt(self._d2 / self._n)), "collisions": self._coll,
-            "min_d_obstacle": self._min_do, "noise_scale": self._scale,
+            **self.stats.row(), "noise_scale": self._scale,
         })
         self.bar.update(1)
         self.bar.set_postfix(reward=f"{self._ret:.4g}", refresh=False)
@@ -330,37 +368,58 @@ def train(cfg: Ch9Cfg, case: str, seed: int, out_dir, model_dir, work_dir, *,
     """
     if case not in cfg.cases:
         raise KeyError(f"unknown case {case!r}; params.yaml ch9.cases has {sorted(cfg.cases)}")
+    return train_naf(
+        make_gym(cfg, cfg.cases[case], seed), lambda vec: make_agent(cfg, vec, seed),
+        config_key(cfg, case, seed), seed=seed, episodes=cfg.episodes, n_steps=cfg.env.n_steps,
+        out_dir=out_dir, model_dir=model_dir, work_dir=work_dir, meta={"case": case, "seed": seed},
+        stats=ReachingStats(), checkpoint_every=cfg.eval.checkpoint_every, resume_every=cfg.resume_every,
+        save_checkpoints=save_checkpoints, progress=progress, stop_after=stop_after,
+        timings_path=timings_path, desc=f"{case} seed {seed}")
+
+
+def train_naf(env: gym.Env, make_model: Callable[[Any], NAF], key: str, *, seed: int, episodes: int,
+              n_steps: int, out_dir, model_dir, work_dir, meta: dict, stats: EpisodeStats,
+              checkpoint_every: int, resume_every: int, save_checkpoints: bool = False,
+              progress: bool = True, stop_after: int | None = None, timings_path=None,
+              desc: str = "") -> list[dict]:
+    """The training loop every chapter shares: ``episodes`` episodes of ``n_steps`` steps of
+    ``env`` (each reset seeded by :func:`episode_seed`), one agent from ``make_model(vec_env)``,
+    exact resume from ``work_dir`` when its state carries the same ``key``.
+
+    Writes ``weights.npz``, ``episodes.json`` (``meta`` plus the rows) and checkpoints to
+    ``out_dir``, ``model.zip`` and ``replay_buffer.pkl`` to ``model_dir``, the wall time (with
+    ``meta``) to ``timings_path``. Returns the per-episode rows (fewer than ``episodes`` when
+    ``stop_after`` interrupted it; the resume state is then in ``work_dir``).
+    """
     torch.set_num_threads(1)
     out_dir, model_dir, work_dir = Path(out_dir), Path(model_dir), Path(work_dir)
-    key = config_key(cfg, case, seed)
-    seeder = EpisodeSeeding(make_gym(cfg, cfg.cases[case], seed), seed)
+    seeder = EpisodeSeeding(env, seed)
     vec = DummyVecEnv([lambda: seeder])
     resumed = _resume(work_dir, key, vec, seeder)
     if resumed is None:
         shutil.rmtree(out_dir / CHECKPOINTS, ignore_errors=True)
-        model, rows = make_agent(cfg, vec, seed), []
+        model, rows = make_model(vec), []
     else:
         model, rows = resumed
     model.set_logger(Logger(folder=None, output_formats=[]))
-    total = cfg.episodes * cfg.env.n_steps
-    log = EpisodeLog(out_dir, work_dir, key, seeder, cfg.episodes, cfg.eval.checkpoint_every,
-                     cfg.resume_every, save_checkpoints, rows, stop_after, progress, desc=f"{case} seed {seed}")
+    total = episodes * n_steps
+    log = EpisodeLog(out_dir, work_dir, key, seeder, episodes, checkpoint_every,
+                     resume_every, save_checkpoints, rows, stop_after, progress, desc=desc, stats=stats)
     t0 = time.perf_counter()
     model.learn(total - model.num_timesteps, callback=log, reset_num_timesteps=resumed is None,
                 log_interval=None)
     elapsed = time.perf_counter() - t0
-    if len(log.rows) < cfg.episodes:
+    if len(log.rows) < episodes:
         return log.rows  # interrupted (stop_after): the resume state is in work_dir
     out_dir.mkdir(parents=True, exist_ok=True)
     model_dir.mkdir(parents=True, exist_ok=True)
     save_weights(model, out_dir / WEIGHTS)
-    write_json(out_dir / EPISODES, {"case": case, "seed": seed, "episodes": log.rows})
+    write_json(out_dir / EPISODES, {**meta, "episodes": log.rows})
     model._num_timesteps_at_start = 0  # SB3's fps bookkeeping: a resumed run saves as an uninterrupted one
     save_model(model, model_dir / MODEL)
     model.save_replay_buffer(model_dir / BUFFER)
     if timings_path is not None:  # outside every hashed output (architecture.md, Determinism)
-        write_json(timings_path, {"case": case, "seed": seed, "seconds": elapsed,
-                                  "steps": total, "resumed": resumed is not None})
+        write_json(timings_path, {**meta, "seconds": elapsed, "steps": total, "resumed": resumed is not None})
     shutil.rmtree(work_dir, ignore_errors=True)
     return log.rows
 
