@@ -157,6 +157,111 @@ stages:
       - ${metrics_dir}/ch5_sensitivity.json:
           cache: false
 
+  ch6_train:
+    matrix:
+      cost: ${ch6.costs}
+      seed: ${ch6.seeds}
+    cmd: python pipeline/ch6_train.py --cost ${item.cost} --seed ${item.seed}
+    deps:
+      - pipeline/ch6_train.py
+      - pipeline/_run_args.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/training.py
+      - selfconf/rl/switching.py
+      - selfconf/envs/ism_switching.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/control/switched.py
+      - selfconf/control/cases.py
+      - selfconf/control/trajectories.py
+      - selfconf/robots/planar.py
+    params:
+      - ch5.comau.robot
+      - ch5.comau.control
+      - ch5.comau.sim.dt
+      - ch5.comau.cruise_factor
+      - ch6.episodes
+      - ch6.reward
+      - ch6.episode
+      - ch6.naf
+    outs:
+      - ${data_dir}/ch6/train/cost${item.cost}_s${item.seed}
+      - ${data_dir}/ch6/models/cost${item.cost}_s${item.seed}
+
+  ch6_eval:
+    matrix:
+      cost: ${ch6.costs}
+      seed: ${ch6.seeds}
+    cmd: python pipeline/ch6_eval.py --cost ${item.cost} --seed ${item.seed}
+    deps:
+      - pipeline/ch6_eval.py
+      - pipeline/_run_args.py
+      - ${data_dir}/ch6/train/cost${item.cost}_s${item.seed}
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/training.py
+      - selfconf/rl/switching.py
+      - selfconf/envs/ism_switching.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/control/switched.py
+      - selfconf/control/cases.py
+      - selfconf/control/trajectories.py
+      - selfconf/robots/planar.py
+    params:
+      - ch5.comau.robot
+      - ch5.comau.control
+      - ch5.comau.sim.dt
+      - ch5.comau.cruise_factor
+      - ch6.episodes
+      - ch6.reward
+      - ch6.episode
+      - ch6.naf
+      - ch6.validation
+    outs:
+      - ${data_dir}/ch6/eval/cost${item.cost}_s${item.seed}.json
+      - ${data_dir}/ch6/eval/cost${item.cost}_s${item.seed}.npz
+
+  ch6_summary:
+    cmd: python pipeline/ch6_summary.py
+    deps:
+      - pipeline/ch6_summary.py
+      - ${data_dir}/ch6/train
+      - ${data_dir}/ch6/eval
+      - selfconf/report/summary_ch6.py
+      - selfconf/report/figures_ch6.py
+      - selfconf/report/stats.py
+      - selfconf/report/plotting.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/training.py
+      - selfconf/rl/switching.py
+      - selfconf/envs/ism_switching.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/control/switched.py
+      - selfconf/control/cases.py
+      - selfconf/control/trajectories.py
+      - selfconf/robots/planar.py
+      - selfconf/config.py
+      - selfconf/io.py
+    params:
+      - ch5.comau
+      - ch6
+    metrics:
+      - ${metrics_dir}/ch6.json:
+          cache: false
+    outs:
+      - ${figures_dir}/fig_6_3.png:
+          cache: false
+      - ${figures_dir}/fig_6_4.png:
+          cache: false
+      - ${figures_dir}/fig_6_5.png:
+          cache: false
+      - ${figures_dir}/fig_6_6.png:
+          cache: false
+
   ch9_reward_surfaces:
     cmd: python pipeline/ch9_reward_surfaces.py
     deps:
@@ -301,6 +406,7 @@ stages:
       - ${metrics_dir}/ch5_profiles.json
       - ${metrics_dir}/ch5_adrc.json
       - ${metrics_dir}/ch5_sensitivity.json
+      - ${metrics_dir}/ch6.json
       - ${metrics_dir}/ch9.json
       - benchmarks/results/naf_peers.json
     params:

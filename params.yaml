@@ -77,6 +77,52 @@ ch5:
     sensitivity:
       J_m_scale: [0.5, 2.0]
 
+ch6:                       # Chapter 6: DRL switching block (Sec 6.3-6.4); plant, gains, dt from ch5.comau
+  episodes: 500            # Sec 6.4
+  costs: [0, 50, 200]      # cost of the centralized structure in (6.17), Fig 6.4
+  seeds: [0, 1, 2]
+  resume_every: 50         # ours
+  reward:                  # (6.17); the scales that normalise each term are ours
+    c1: 50.0
+    c2: 500.0
+    c3: 1000.0
+    c4: 100.0
+    tau_scale: [1424.1, 412.6, 38.9]     # Smart S2 torque limits of joints 2, 3, 5, N m
+    e_scale: [1.5708, 1.5708, 1.5708]    # half of the sampled range, rad
+    ed_scale: [2.0071, 3.4907, 6.2832]   # Smart S2 maximum speeds of joints 2, 3, 5, rad/s
+    edd_scale: [10.0, 10.0, 10.0]        # rad/s^2
+  episode:
+    t_final: 5.0           # T_f, Sec 6.4
+    decision_dt: 0.05      # 100 decisions of 1000 simulation steps (ch5.comau.sim.dt = 5e-5 s)
+    q_range_deg: [[-90.0, 90.0], [-90.0, 90.0], [-90.0, 90.0]]   # ours
+    t_m_range: [0.5, 4.5]  # ours (thesis: [0, T_f])
+    initial_offset_deg: [12.0, 0.0, 0.0]   # Fig 6.3: q0 - q0* = [pi/15, 0, 0]
+    bumpless_transfer: false               # Fig 6.6: a torque peak at each switch
+  naf:                     # as ch9.naf (Table 9.1) except the reward scale and buffer (ours)
+    learning_rate: 1.0e-3
+    gamma: 0.99
+    tau: 1.0e-3
+    net_arch: [128, 128]
+    batch_size: 128
+    buffer_size: 50000     # a whole training: 500 x 100 transitions
+    learning_starts: 1000
+    gradient_steps: 1
+    max_grad_norm: 10.0
+    reward_scale: 1.0e-2   # (6.17) is O(10-100) per step
+    normalize_input: true
+    noise_scale: 1.0
+    noise_decay: 0.01
+    noise_theta: 0.15
+    noise_sigma: 0.2
+  validation:
+    trajectories:
+      fig_6_3: {q0_ref_deg: [0.0, 0.0, 90.0], q_tm_deg: [22.5, 22.5, 0.0], t_m: 2.5, q0_deg: [12.0, 0.0, 90.0], sigma0: 1}
+    figure_trajectory: fig_6_3
+    n_random: 20           # ours
+    seed_offset: 10000
+    trace_every: 50
+  trend_degree: 3          # Fig 6.4's polynomial trend (degree ours)
+
 ch9:                       # Chapter 9: end-to-end collision avoidance with NAF (Table 9.1, Sec 9.3-9.4)
   episodes: 550
   seeds: [0, 1, 2]

@@ -1,8 +1,8 @@
 """``make repro``: ``dvc repro`` with the expensive matrix stages run in parallel processes.
 
 DVC runs one stage at a time, and parallel ``dvc queue`` workers can fail silently
-(architecture.md). So, for each group of independent matrix stages in order (``ch9_train@*``, then
-``ch9_eval@*``), this runner asks DVC which members are out of date, runs their own ``cmd`` from
+(architecture.md). So, for each group of independent matrix stages in order (``ch6_train@*``, ``ch6_eval@*``,
+``ch9_train@*``, ``ch9_eval@*``), this runner asks DVC which members are out of date, runs their own ``cmd`` from
 dvc.yaml in ``--jobs`` worker processes, and records each finished one with ``dvc commit`` (which
 hashes its deps and outs exactly as ``dvc repro`` would). A final ``dvc repro`` runs the rest and
 finds the matrix stages up to date. A failed member stops the run after the others finish, with its
@@ -22,7 +22,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 #: Matrix stages whose members are independent of each other, in dependency order.
-PARALLEL_GROUPS = ("ch9_train", "ch9_eval")
+PARALLEL_GROUPS = ("ch6_train", "ch6_eval", "ch9_train", "ch9_eval")
 LOG_DIR = Path("data/logs")
 COMMIT_TRIES = 12
 

@@ -431,6 +431,128 @@ class Ch9Cfg(Strict):
         return self
 
 
+# --------------------------------------------------------------------------------------------
+# Chapter 6: the DRL switching block
+# --------------------------------------------------------------------------------------------
+class SwitchingRewardCfg(Strict):
+    """Reward (6.17): weights c1..c4 of the thesis and the per-joint scales that normalise the
+    torques, position, velocity and acceleration errors (ours: the thesis does not give them).
+
+    Scales: torques by the torque limits of the Smart S2 joints 2, 3, 5 (the planar model's
+    shoulder, elbow, wrist; the controller table behind :mod:`selfconf.robots.comau_smart3`);
+    position errors by the half-range of the sampled motion; velocity errors by the joints'
+    maximum speeds; acceleration errors by 10 rad/s^2, the order of the training references'
+    peak accelerations."""
+
+    c1: NonNegFloat = 50.0    #: torques
+    c2: NonNegFloat = 500.0   #: position errors
+    c3: NonNegFloat = 1000.0  #: velocity errors
+    c4: NonNegFloat = 100.0   #: acceleration errors
+    tau_scale: list[PosFloat] = [1424.1, 412.6, 38.9]
+    e_scale: list[PosFloat] = [1.5708, 1.5708, 1.5708]
+    ed_scale: list[PosFloat] = [2.0071, 3.4907, 6.2832]
+    edd_scale: list[PosFloat] = [10.0, 10.0, 10.0]
+
+    @model_validator(mode="after")
+    def _joints(self) -> "SwitchingRewardCfg":
+        for name in ("tau_scale", "e_scale", "ed_scale", "edd_scale"):
+            if len(getattr(self, name)) != 3:
+                raise ValueError(f"{name} must have 3 entries (one per joint of the planar model)")
+        return self
+
+
+class SwitchingEpisodeCfg(Strict):
+    """One training episode (Sec 6.4): a random out-and-back TVP q0* -> q_tm* (reached at t_m)
+    -> q0* over ``t_final`` seconds, decisions every ``decision_dt`` on the Chapter 5 simulation
+    (its ``sim.dt``: 5e-5 s, 1000 substeps per decision)."""
+
+    t_final: PosFloat = 5.0       #: T_f, Sec 6.4
+    decision_dt: PosFloat = 0.05  #: Sec 6.4
+    #: Sampling range of q0* and q_tm* per joint, deg (ours: the thesis says 'within the motion
+    #: range of the respective joints' without listing it for the planar model).
+    q_range_deg: list[tuple[float, float]] = [(-90.0, 90.0), (-90.0, 90.0), (-90.0, 90.0)]
+    #: Range of t_m, s (ours: the thesis samples [0, T_f]; the end points make one segment last
+    #: 0 s, i.e. an infinite acceleration).
+    t_m_range: tuple[PosFloat, PosFloat] = (0.5, 4.5)
+    #: q(0) = q0* + this, deg (Fig 6.3: q0 = [pi/15, 0, pi/2] for q0* = [0, 0, pi/2]).
+    initial_offset_deg: list[float] = [12.0, 0.0, 0.0]
+    #: Fig 6.6 shows a torque peak at every switch: no bumpless transfer (the Chapter 5 runs use one).
+    bumpless_transfer: bool = False
+
+    @model_validator(mode="after")
+    def _check(self) -> "SwitchingEpisodeCfg":
+        if len(self.q_range_deg) != 3 or len(self.initial_offset_deg) != 3:
+            raise ValueError("q_range_deg and initial_offset_deg need 3 entries (one per joint)")
+        for lo, hi in self.q_range_deg:
+            if not lo < hi:
+                raise ValueError(f"q_range_deg entry ({lo}, {hi}) is empty")
+        lo, hi = self.t_m_range
+        if not 0 < lo < hi < self.t_final:
+            raise ValueError(f"t_m_range must satisfy 0 < lo < hi < t_final = {self.t_final} (got {self.t_m_range})")
+        n = self.t_final / self.decision_dt
+        if abs(n - round(n)) > 1e-9:
+            raise ValueError(f"t_final={self.t_final} is not a multiple of decision_dt={self.decision_dt}")
+        return self
+
+    @property
+    def n_decisions(self) -> int:
+        return int(round(self.t_final / self.decision_dt))
+
+
+class SwitchingTrajectoryCfg(Strict):
+    """A predefined validation reference (Fig 6.3 / 6.5): q0* -> q_tm* at t_m -> q0*, start q0."""
+
+    q0_ref_deg: list[float]
+    q_tm_deg: list[float]
+    t_m: PosFloat
+    q0_deg: list[float]
+    sigma0: Literal[1, 2] = 1
+
+
+class SwitchingValidationCfg(Strict):
+    """Validation of a trained switching policy (Sec 6.4): the predefined trajectories plus
+    ``n_random`` random ones drawn like the training episodes from seeds that never overlap them."""
+
+    trajectories: dict[str, SwitchingTrajectoryCfg] = {
+        "fig_6_3": SwitchingTrajectoryCfg(q0_ref_deg=[0.0, 0.0, 90.0], q_tm_deg=[22.5, 22.5, 0.0], t_m=2.5,
+                                          q0_deg=[12.0, 0.0, 90.0]),
+    }
+    figure_trajectory: str = "fig_6_3"  #: the one Figures 6.3, 6.5, 6.6 show
+    n_random: PosInt = 20
+    seed_offset: Annotated[int, Field(ge=0)] = 10_000
+    trace_every: PosInt = 50  #: keep every n-th simulation step in the figure traces (2.5 ms)
+
+    @model_validator(mode="after")
+    def _check(self) -> "SwitchingValidationCfg":
+        if self.figure_trajectory not in self.trajectories:
+            raise ValueError(f"figure_trajectory={self.figure_trajectory!r} is not one of {sorted(self.trajectories)}")
+        return self
+
+
+class Ch6Cfg(Strict):
+    """Chapter 6: NAF chooses the structure (1 decentralized, 2 centralized) of the Chapter 5
+    controller every 0.05 s; 500 episodes per cost of the centralized structure."""
+
+    episodes: PosInt = 500                       #: Sec 6.4
+    #: Fig 6.4. Ints stay ints: a run is named ``cost<str(value)>``, as dvc.yaml's matrix spells it.
+    costs: tuple[Annotated[int, Field(ge=0)] | NonNegFloat, ...] = (0, 50, 200)
+    seeds: tuple[Annotated[int, Field(ge=0)], ...] = (0, 1, 2)
+    resume_every: PosInt = 50
+    reward: SwitchingRewardCfg = SwitchingRewardCfg()
+    episode: SwitchingEpisodeCfg = SwitchingEpisodeCfg()
+    naf: NAFCfg = NAFCfg(reward_scale=1.0e-2, buffer_size=50_000)
+    validation: SwitchingValidationCfg = SwitchingValidationCfg()
+    #: Degree of the polynomial trend of Fig 6.4 (the thesis draws one, degree not given).
+    trend_degree: PosInt = 3
+
+    @model_validator(mode="after")
+    def _check(self) -> "Ch6Cfg":
+        for name, vals in (("seeds", self.seeds), ("costs", self.costs)):
+            if len(set(vals)) != len(vals):
+                raise ValueError(f"{name} must be distinct (got {list(vals)})")
+        return self
+
+
 class ReportCfg(Strict):
     """Where the report finds the thesis' own values and the claims to judge."""
 
@@ -445,6 +567,7 @@ class Params(Strict):
 
     ch2: Ch2Cfg = Ch2Cfg()
     ch5: Ch5Cfg
+    ch6: Ch6Cfg = Ch6Cfg()
     ch9: Ch9Cfg
     report: ReportCfg = ReportCfg()
     #: Where stages write figures and metrics (one paths home for every stage).

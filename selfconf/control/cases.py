@@ -58,7 +58,7 @@ def vga_case(cfg: VGACaseCfg) -> CaseSetup:
                      np.full(n, cfg.robot.k_r_nominal))
 
 
-def _out_and_back(q_start, q_goal, t_inversion: float, t: np.ndarray, t_end: float,
+def out_and_back(q_start, q_goal, t_inversion: float, t: np.ndarray, t_end: float,
                   cruise_factor: float) -> Reference:
     way = np.array([q_start, q_goal, q_start], float)
     q, qd, qdd = tvp_sequence(way, np.array([0.0, t_inversion, t_end]), t, cruise_factor)
@@ -71,7 +71,7 @@ def comau_example(cfg: ComauCaseCfg, name: str) -> CaseSetup:
         raise KeyError(f"unknown Comau example {name!r}; params.yaml defines {sorted(cfg.examples)}")
     ex = cfg.examples[name]
     t = time_grid(cfg.sim.dt, cfg.sim.t_end)
-    ref = _out_and_back(deg2rad(ex.q_start_deg), deg2rad(ex.q_goal_deg), ex.t_inversion, t,
+    ref = out_and_back(deg2rad(ex.q_start_deg), deg2rad(ex.q_goal_deg), ex.t_inversion, t,
                         cfg.sim.t_end, cfg.cruise_factor)
     return CaseSetup(comau_planar(cfg.robot), ref, np.array(deg2rad(ex.q0_deg)), cfg.sim.dt, None,
                      np.array(cfg.robot.k_r, float))
@@ -103,7 +103,7 @@ def comau_profile(cfg: ComauCaseCfg, qdd_max: float, example: str = "ex1") -> Ca
     span = float(np.abs(dq).max())
     t_inv, scale = profile_timing(qdd_max, span, cfg.sim.t_end, cfg.cruise_factor)
     t = time_grid(cfg.sim.dt, cfg.sim.t_end)
-    ref = _out_and_back(q_start, q_start + scale * dq, t_inv, t, cfg.sim.t_end, cfg.cruise_factor)
+    ref = out_and_back(q_start, q_start + scale * dq, t_inv, t, cfg.sim.t_end, cfg.cruise_factor)
     peak = max_acceleration_tvp(scale * span, cfg.sim.t_end - t_inv, cfg.cruise_factor)
     assert abs(peak - qdd_max) <= 1e-9 * max(1.0, qdd_max), (peak, qdd_max)
     return CaseSetup(comau_planar(cfg.robot), ref, np.array(deg2rad(ex.q0_deg)), cfg.sim.dt, None,

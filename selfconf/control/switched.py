@@ -47,6 +47,8 @@ from numba import njit
 from selfconf.robots.planar import coriolis_from_mass, link_terms, solve_spd
 
 MODE_SWITCHED, MODE_DEC, MODE_CEN = 0, 1, 2
+#: run_segment only: the structure is set from outside between segments (Chapter 6).
+MODE_EXTERNAL = 3
 MODES = {"sw": MODE_SWITCHED, "dec": MODE_DEC, "cen": MODE_CEN}
 METHOD_ISM, METHOD_ADRC = 0, 1
 MAX_SWITCHES = 4096
@@ -389,6 +391,13 @@ class Reference:
     qdd: np.ndarray
 
 
+def gain_arrays(ctrl) -> tuple[np.ndarray, ...]:
+    """dec K, K_P, K_D, cen K, K_P, K_D and S_lambda of a ``ControllerCfg`` as float arrays, in
+    the kernels' argument order."""
+    return tuple(np.asarray(x, float) for x in (ctrl.dec.K, ctrl.dec.K_P, ctrl.dec.K_D, ctrl.cen.K,
+                                                ctrl.cen.K_P, ctrl.cen.K_D, ctrl.S_lambda))
+
+
 def simulate(robot, ctrl, reference: Reference, dt: float, q0, *, k_r=None, k_r_nominal=None,
              mode: str = "sw", method: str = "ism", log_every: int = 1,
              t_transient: float = 0.5) -> SimResult:
@@ -433,13 +442,11 @@ def simulate(robot, ctrl, reference: Reference, dt: float, q0, *, k_r=None, k_r_
     if q0.shape != (n,):
         raise ValueError(f"q0 has shape {q0.shape}, expected ({n},)")
     B_bar = np.diag(robot.B(reference.q[0]))
-    f = lambda x: np.asarray(x, float)  # noqa: E731
     out = simulate_core(
         robot.robot, robot.rp, robot.F_v, robot.F_s, robot.J_m, k_r, k_r_nominal, B_bar,
         q0, np.zeros(n), np.ascontiguousarray(reference.q), np.ascontiguousarray(reference.qd),
-        np.ascontiguousarray(reference.qdd), float(dt),
-        f(ctrl.dec.K), f(ctrl.dec.K_P), f(ctrl.dec.K_D), f(ctrl.cen.K), f(ctrl.cen.K_P), f(ctrl.cen.K_D),
-        f(ctrl.S_lambda), float(ctrl.mu), ctrl.dec_domain == "torque", 1.0 - ctrl.friction_model_error,
+        np.ascontiguousarray(reference.qdd), float(dt), *gain_arrays(ctrl),
+        float(ctrl.mu), ctrl.dec_domain == "torque", 1.0 - ctrl.friction_model_error,
         float(ctrl.switching.P_up), float(ctrl.switching.P_down), float(ctrl.switching.T_dw),
         int(ctrl.switching.sigma0), MODES[mode], METHOD_ISM if method == "ism" else METHOD_ADRC,
         float(ctrl.adrc.omega_o_dec), float(ctrl.adrc.omega_o_cen), float(t_transient), int(log_every),
