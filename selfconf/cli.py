@@ -4,6 +4,7 @@
     selfconf inspect data/ch9/models/case4_s0/replay_buffer.pkl
     selfconf inspect data/ch9/train/case4_s0/weights.npz      # deterministic weights
     selfconf inspect data/ch9/train/case4_s0/episodes.json    # training log
+    selfconf inspect data/ch6/train/cost50_s0/episodes.json    # Chapter 6 training log
     selfconf rollout --case case4 --weights data/ch9/train/case4_s0/weights.npz --sims 5
 
 Everything loads through the library (``NAF.load``, SB3's replay-buffer loader, ``load_weights``).
@@ -87,13 +88,19 @@ def inspect_episodes(path: Path) -> list[str]:
     if not isinstance(rows, list) or not rows:
         raise ValueError(f"{path}: no 'episodes' rows (not a training log?)")
     last = rows[len(rows) // 2:]
-    return [
-        f"training log {path}: case {data.get('case')}, seed {data.get('seed')}, {len(rows)} episodes",
+    run = f"case {data['case']}" if "case" in data else f"cost {data.get('cost')}"
+    out = [
+        f"training log {path}: {run}, seed {data.get('seed')}, {len(rows)} episodes",
         f"  reward, all episodes:   {_stats([r['reward'] for r in rows])}",
         f"  reward, second half:    {_stats([r['reward'] for r in last])}",
-        f"  RMS(d_t), second half:  {_stats([r['rms_dt'] for r in last])} m",
-        f"  collisions, second half: {sum(r['collisions'] for r in last)} steps",
     ]
+    if "rms_dt" in rows[0]:  # Chapter 9
+        out += [f"  RMS(d_t), second half:  {_stats([r['rms_dt'] for r in last])} m",
+                f"  collisions, second half: {sum(r['collisions'] for r in last)} steps"]
+    if "fraction_centralized" in rows[0]:  # Chapter 6
+        out += [f"  centralized decisions, second half: {_stats([r['fraction_centralized'] for r in last])}",
+                f"  switches per episode, second half:  {_stats([r['switches'] for r in last])}"]
+    return out
 
 
 def inspect(path: str) -> list[str]:

@@ -21,7 +21,7 @@ from conftest import ROOT, smoke_params_dict
 
 pytestmark = pytest.mark.integration
 
-GENERATED = ("figures", "metrics", "data/ch5", "data/ch9", "thesis_tables.md", "dvc.lock")
+GENERATED = ("figures", "metrics", "data/ch5", "data/ch6", "data/ch9", "thesis_tables.md", "dvc.lock")
 
 
 def _env() -> dict:
@@ -104,6 +104,21 @@ def test_smoke_report_judges_chapter_9(smoke_repo):
     run = smoke_repo / "data" / "ch9"
     assert "transitions: 60 of capacity" in "\n".join(inspect(run / "models" / "case4_s0" / "replay_buffer.pkl"))
     assert "trained steps: 60" in "\n".join(inspect(run / "models" / "case4_s0" / "model.zip"))
+
+
+def test_smoke_report_judges_chapter_6(smoke_repo):
+    text = (smoke_repo / "thesis_tables.md").read_text()
+    for claim in ("C6.cost", "C6.learn"):
+        line = next(l for l in text.splitlines() if l.startswith(f"| {claim} |"))
+        assert "not yet run" not in line, line
+    assert "## Chapter 6: the DRL switching block" in text and "| 50 |" in text
+    for number in ("6_3", "6_4", "6_5", "6_6"):
+        assert (smoke_repo / "figures" / f"fig_{number}.png").stat().st_size > 1000, number
+    from selfconf.cli import inspect
+
+    run = smoke_repo / "data" / "ch6"
+    assert "transitions: 297 of capacity" in "\n".join(inspect(run / "models" / "cost50_s0" / "replay_buffer.pkl"))
+    assert "cost 50.0, seed 0, 3 episodes" in "\n".join(inspect(run / "train" / "cost50_s0" / "episodes.json"))
 
 
 def test_bad_params_stop_before_any_output(tmp_path):

@@ -82,6 +82,51 @@
   thesis: "x0 and the perturbation of Fig 5.1 are not given."
   choice: "x0 = (1, 0), no perturbation, relay gain K = 1 of (5.4)."
   params: [ch5.smc]
+- id: D6.1
+  topic: Chapter 6 simulation
+  thesis: "Simulink (ode1) at T = 5e-5 s, framework elements exchanged every 0.05 s with a MATLAB/TensorFlow NAF."
+  choice: "The compiled Chapter 5 loop (same plant, gains and 5e-5 s step, semi-implicit Euler) behind a dm_control Physics; one decision runs its 1000 steps in one compiled call. With a constant structure the stepped run equals the one-call Chapter 5 run bit for bit (tested)."
+  params: [ch5.comau.sim.dt, ch6.episode.decision_dt]
+- id: D6.2
+  topic: Chapter 6 episode and initial structure
+  thesis: "500 episodes of 100 steps of 0.05 s; the structure at the initial instant is chosen randomly."
+  choice: "The random structure runs the first 0.05 s; the agent chooses the other 99 intervals (5 s in all). The end is a time limit (bootstrapped), not a termination."
+  params: [ch6.episodes, ch6.episode.t_final]
+- id: D6.3
+  topic: Reward (6.17) normalisation
+  thesis: "r_torque, r_e, r_e_dot, r_e_ddot are Euclidean norms of the normalised torques and errors; the normalisation is not given."
+  choice: "Per-joint RMS over the interval's 1000 simulation steps (a switch's torque peak between two samples counts), divided by: the Smart S2 torque limits of joints 2, 3, 5 (1424, 413, 38.9 N m), the half-range of the sampled motion (pi/2), the joints' maximum speeds (115, 200, 360 deg/s) and 10 rad/s^2; the Euclidean norm over the joints. The cost at which always-centralized and always-decentralized break even (reported in ch6.json) depends on these scales, so the meaning of cost 50 and 200 does too."
+  params: [ch6.reward]
+- id: D6.4
+  topic: Action (6.16) from NAF's continuous output
+  thesis: "The action is the flag sigma = 1, 2; NAF is used because it needs no discretisation."
+  choice: "NAF outputs a in [1, 2]; sigma = round(a) (decentralized below 1.5). Actions outside [1, 2] raise an error."
+  params: []
+- id: D6.5
+  topic: Observation (6.15)
+  thesis: "e, e_dot, e_ddot (numerical), eta (ISM estimates), tau, sampled at each step; units of eta not stated."
+  choice: "Values at the decision instant; e_ddot the backward difference of e_dot over the last simulation step; eta as a joint torque (the torque-domain decentralized estimate as it is, the centralized acceleration estimate times B_hat(q)); each divided by the reward's scale (eta and tau by the torque scale), then normalised by NAF's running statistics."
+  params: [ch6.reward]
+- id: D6.6
+  topic: Training trajectories
+  thesis: "q0*, q_tm* uniform within the joints' motion ranges, t_m uniform in [0, T_f]; q0 of Fig 6.3 = q0* + [pi/15, 0, 0]."
+  choice: "Ranges +-90 deg per joint (the planar model's ranges are not given); t_m in [0.5, 4.5] s (t_m = 0 or T_f makes a segment of zero duration); q(0) = q0* + [12, 0, 0] deg, at rest; cruise factor as Chapter 5."
+  params: [ch6.episode.q_range_deg, ch6.episode.t_m_range, ch6.episode.initial_offset_deg]
+- id: D6.7
+  topic: Switching transient
+  thesis: "Each switch causes a peak in the torques (Fig 6.6)."
+  choice: "No bumpless transfer in Chapter 6 (the Chapter 5 runs keep theirs): the entering structure restarts its integral sliding mode with Sigma = 0 and a zero estimate, as at t = 0, so the torque jumps (by hundreds of N m when the decentralized structure loses its gravity estimate)."
+  params: [ch6.episode.bumpless_transfer, ch5.comau.control]
+- id: D6.8
+  topic: NAF for the switching block
+  thesis: "NAF; no hyperparameters given for Chapter 6."
+  choice: "Chapter 9's NAF settings (Table 9.1 values, two hidden layers of 128, batch 128, 1000 warm-up steps) with the reward scaled by 1e-2 in the Q target ((6.17) is O(10-100) per step) and a buffer holding the whole training (50,000)."
+  params: [ch6.naf]
+- id: D6.9
+  topic: Seeds, validation and Fig 6.4's trend
+  thesis: "One training per cost; validation on 'a set of predefined trajectories'; a polynomial interpolation of the cumulative rewards."
+  choice: "Three seeds per cost; validation on the Fig 6.3 trajectory plus 20 random TVPs drawn like the training ones from seeds 10000-10019 (the same for every run), with the fixed structures on the same set; intervals from a stratified bootstrap (seeds, then trajectories); a degree-3 least-squares trend per seed."
+  params: [ch6.seeds, ch6.validation, ch6.trend_degree]
 - id: D9.1
   topic: Simulator and arm model (Sec 9.3)
   thesis: "V-Rep with the ODE engine at 200 Hz and the vendor's Comau Smart3-S2 model; only the planar identified model (l1, l2, l3, Table A.1) is public."

@@ -92,7 +92,7 @@ def switching_reward(terms: dict[str, float], cfg: SwitchingRewardCfg, cost: flo
     return -(penalty + (cost if sigma == CENTRALIZED else 0.0))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class EpisodeSpec:
     """One episode's reference and start: TVP q0* -> q_tm* at t_m -> q0*, q(0), sigma(0)."""
 

@@ -19,7 +19,7 @@ from typing import Callable
 import yaml
 
 from selfconf.config import ReportCfg
-from selfconf.report import verdicts_ch9
+from selfconf.report import verdicts_ch6, verdicts_ch9
 from selfconf.report.claims import VERDICTS, ClaimResult, Metrics, MissingMetrics, evaluate, load_evaluators, rel_diff
 
 DEFAULT_DEVIATIONS = "data/reference/deviations.yaml"
@@ -217,6 +217,16 @@ def tables_section(thesis_values: dict, metrics: Metrics) -> list[str]:
     return out
 
 
+def chapter_6_section(metrics: Metrics) -> list[str]:
+    """Chapter 6 (no thesis table): the switching policies per cost, from ``ch6.json``."""
+    out = ["## Chapter 6: the DRL switching block", ""]
+    try:
+        data = metrics.get("ch6")
+    except MissingMetrics:
+        return out + ["not yet run (`ch6.json` not produced yet)", ""]
+    return out + verdicts_ch6.ch6_table(data) + [""]
+
+
 def sensitivity_section(thesis_values: dict, metrics: Metrics) -> list[str]:
     """How Example 1's joint-1 numbers of Table 5.4 move with the open Comau choices
     (``ch5_sensitivity.json``), under a first row holding the thesis' own joint-1 values."""
@@ -270,6 +280,7 @@ def render(cfg: ReportCfg, metrics_root: str | Path, deviations_path: str | Path
         *claims_section(results),
         *tables_section(load_yaml(cfg.reference), metrics),
         *sensitivity_section(load_yaml(cfg.reference), metrics),
+        *chapter_6_section(metrics),
         *deviations_section(deviations_path),
     ]
     return "\n".join(lines).rstrip("\n") + "\n"

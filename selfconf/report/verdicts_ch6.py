@@ -1,0 +1,94 @@
+"""Chapter 6 claim verdicts (the DRL switching block), computed from ``metrics/ch6.json``.
+
+``ch6.json`` (written by ``pipeline/ch6_summary.py``): ``costs.<cost>`` with ``validation``
+(``fraction_centralized``, ``switches``, ``reward``: each ``{mean, ci95, per_seed, seed_std}`` over
+seeds x validation trajectories), ``fixed_reward`` / ``best_fixed`` / ``reward_minus_best_fixed``
+(the fixed-structure baselines) and ``learn`` (trend start/end, first/last-episode means and
+Spearman rho per seed); ``break_even_cost`` (per-decision reward advantage of always-centralized
+over always-decentralized, cost excluded).
+"""
+
+from __future__ import annotations
+
+from selfconf.report.claims import ClaimResult, Metrics, checks_result, claim, fmt
+
+#: C6.cost: "tends to always-centralized" when at least this fraction of decisions is centralized.
+ALWAYS = 0.9
+
+
+def _costs(metrics: Metrics) -> dict:
+    costs = metrics.get("ch6")["costs"]
+    return dict(sorted(costs.items(), key=lambda kv: kv[1]["cost"]))
+
+
+def _overlap(a: dict, b: dict) -> bool:
+    return a["ci95"][0] <= b["ci95"][1] and b["ci95"][0] <= a["ci95"][1]
+
+
+@claim("C6.cost")
+def c6_cost(metrics: Metrics, spec: dict) -> ClaimResult:
+    """With the lowest cost (0) the policy is centralized in at least ``ALWAYS`` of the decisions;
+    the centralized fraction falls and the number of switches rises from each cost to the next
+    (means over seeds and validation trajectories). Overlapping 95% intervals are named."""
+    costs = _costs(metrics)
+    names = list(costs)
+    frac = {c: costs[c]["validation"]["fraction_centralized"] for c in names}
+    sw = {c: costs[c]["validation"]["switches"] for c in names}
+    low = names[0]
+    checks = [(f"cost {low}: centralized {frac[low]['mean']:.0%} >= {ALWAYS:.0%}", frac[low]["mean"] >= ALWAYS)]
+    spread = []
+    for a, b in zip(names, names[1:]):
+        checks.append((f"centralized fraction cost {a} > {b}", frac[a]["mean"] > frac[b]["mean"]))
+        checks.append((f"switches cost {a} < {b}", sw[a]["mean"] < sw[b]["mean"]))
+        for label, m in (("centralized fraction", frac), ("switches", sw)):
+            if _overlap(m[a], m[b]):
+                spread.append(f"{label} {a} vs {b}")
+    shown = "; ".join(f"cost {c}: centralized {frac[c]['mean']:.0%} [{frac[c]['ci95'][0]:.0%}, {frac[c]['ci95'][1]:.0%}], "
+                      f"{fmt(sw[c]['mean'])} [{fmt(sw[c]['ci95'][0])}, {fmt(sw[c]['ci95'][1])}] switches" for c in names)
+    res = checks_result(checks, shown)
+    why = res.why + f"; break-even cost (always-cen. vs always-dec., per decision) {fmt(metrics.get('ch6')['break_even_cost'])}"
+    if spread:
+        why += "; 95% intervals overlap (seed spread as large as the effect): " + ", ".join(spread)
+    return ClaimResult(res.reproduced, res.verdict, why)
+
+
+@claim("C6.learn")
+def c6_learn(metrics: Metrics, spec: dict) -> ClaimResult:
+    """For each cost and every seed: the polynomial trend of the episode reward ends above its start
+    and the last episodes' mean reward is above the first ones'."""
+    costs = _costs(metrics)
+    checks, shown = [], []
+    for c, m in costs.items():
+        L = m["learn"]
+        trend_up = all(e > s for s, e in zip(L["trend_start"], L["trend_end"]))
+        mean_up = all(b > a for a, b in zip(L["reward_first"], L["reward_last"]))
+        checks += [(f"cost {c} trend rises (all seeds)", trend_up), (f"cost {c} last > first (all seeds)", mean_up)]
+        first = sum(L["reward_first"]) / len(L["reward_first"])
+        last = sum(L["reward_last"]) / len(L["reward_last"])
+        shown.append(f"cost {c}: {fmt(first)} -> {fmt(last)}")
+    edge = next(iter(costs.values()))["learn"]["edge_episodes"]
+    return checks_result(checks, "; ".join(shown) + f" (mean of first/last {edge} episodes)")
+
+
+def ch6_table(ch6: dict) -> list[str]:
+    """Chapter 6 has no table; Figs 6.4-6.5 as numbers: per cost, the validation policy (fraction
+    centralized, switches, reward) beside the fixed structures, and the training reward's ends."""
+    from selfconf.report.thesis_tables import table
+
+    def ci(s: dict, f=fmt) -> str:
+        return f"{f(s['mean'])} [{f(s['ci95'][0])}, {f(s['ci95'][1])}]"
+
+    pct0 = lambda x: f"{x:.0%}"  # noqa: E731
+    rows = []
+    for c, m in sorted(ch6["costs"].items(), key=lambda kv: kv[1]["cost"]):
+        v, L = m["validation"], m["learn"]
+        rows.append([c, ci(v["fraction_centralized"], pct0), ci(v["switches"]), ci(v["reward"]),
+                     fmt(m["fixed_reward"]["decentralized"]), fmt(m["fixed_reward"]["centralized"]),
+                     fmt(m["reward_minus_best_fixed"]["mean"]),
+                     f"{fmt(sum(L['reward_first']) / len(L['reward_first']))} -> {fmt(sum(L['reward_last']) / len(L['reward_last']))}"])
+    header = ["cost", "centralized decisions", "switches per episode", "validation reward",
+              "always dec.", "always cen.", "policy - best fixed", "training reward first -> last episodes"]
+    return table(header, rows) + [
+        "", f"Validation: the figure trajectory and the random ones of `ch6.validation`, "
+            f"{ch6['decisions_per_episode']} decisions each; mean [95% CI] over seeds and trajectories. "
+            f"Break-even cost of always-centralized against always-decentralized: {fmt(ch6['break_even_cost'])} per decision."]

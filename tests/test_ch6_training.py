@@ -1,0 +1,92 @@
+"""Chapter 6 training, resuming, validation and the fixed-structure baselines (smoke budgets)."""
+
+from __future__ import annotations
+
+import filecmp
+
+import numpy as np
+import pytest
+
+from conftest import merge, smoke_params_dict
+from selfconf.config import parse_params
+from selfconf.rl import switching as S
+from selfconf.rl.training import EPISODES, WEIGHTS, read_episodes
+
+
+def _params(tmp_path, **ch6):
+    return parse_params(merge(smoke_params_dict(), {"data_dir": str(tmp_path), "ch6": ch6}))
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    p = _params(tmp_path_factory.mktemp("ch6"))
+    rows = S.train(p, "50", 0, progress=False)
+    return p, rows
+
+
+def test_training_writes_its_artifacts(trained):
+    p, rows = trained
+    paths = S.run_paths(p.data_dir, "50", 0)
+    assert paths.train.parent.parent.name == "ch6" and paths.name == "cost50_s0"
+    assert [r["episode"] for r in rows] == [1, 2, 3]
+    saved = read_episodes(paths.train / EPISODES)
+    assert [sorted(r) for r in saved] == [sorted(r) for r in rows]
+    assert [r["reward"] for r in saved] == pytest.approx([r["reward"] for r in rows], rel=1e-9)
+    assert (paths.models / "model.zip").exists() and (paths.models / "replay_buffer.pkl").exists()
+    assert paths.timings.exists() and not paths.work.exists()
+    for r in rows:
+        assert 0.0 <= r["fraction_centralized"] <= 1.0 and 0 <= r["switches"] <= 99
+        assert r["reward"] < 0 and all(r[k] > 0 for k in ("r_tau", "r_e", "r_ed", "r_edd"))
+    assert [r["noise_scale"] for r in rows] == pytest.approx([1.0, 0.99, 0.99 ** 2])
+
+
+def test_replay_buffer_holds_every_decision(trained):
+    p, _ = trained
+    from selfconf.cli import inspect
+
+    text = "\n".join(inspect(S.run_paths(p.data_dir, "50", 0).models / "replay_buffer.pkl"))
+    assert f"transitions: {3 * 99} of capacity" in text
+
+
+def test_interrupted_training_resumes_to_identical_bytes(trained, tmp_path):
+    p_full, _ = trained
+    p = _params(tmp_path)
+    S.train(p, "50", 0, progress=False, stop_after=2, with_timings=False)
+    paths = S.run_paths(p.data_dir, "50", 0)
+    assert paths.work.exists() and not (paths.train / WEIGHTS).exists()
+    S.train(p, "50", 0, progress=False, with_timings=False)
+    full = S.run_paths(p_full.data_dir, "50", 0)
+    for rel in (WEIGHTS, EPISODES):
+        assert filecmp.cmp(full.train / rel, paths.train / rel, shallow=False), rel
+    assert filecmp.cmp(full.models / "model.zip", paths.models / "model.zip", shallow=False)
+
+
+def test_validation_and_fixed_structures(trained):
+    p, _ = trained
+    model = S.load_policy(p, 50.0, S.run_paths(p.data_dir, "50", 0).train / WEIGHTS)
+    summary, arrays = S.validate(p, 50.0, S.greedy(model))
+    names = list(summary["trajectories"])
+    assert names == [p.ch6.validation.figure_trajectory, "random_00", "random_01"]
+    assert arrays["decision_sigma"].shape == (99,) and set(np.unique(arrays["decision_sigma"])) <= {1, 2}
+    assert arrays["trace_t"].shape == (100_000 // p.ch6.validation.trace_every,)
+    again, _ = S.validate(p, 50.0, S.greedy(model))
+    assert again == summary  # deterministic
+    cen, _ = S.fixed_structure(p, 50.0, "centralized")
+    dec, _ = S.fixed_structure(p, 50.0, "decentralized")
+    assert cen["mean"]["fraction_centralized"] == 1.0 and cen["mean"]["switches"] == 0
+    assert dec["mean"]["fraction_centralized"] == 0.0 and dec["mean"]["switches"] == 0
+    # the cost term: 50 per centralized decision, 99 decisions
+    cen0, _ = S.fixed_structure(p, 0.0, "centralized")
+    assert cen0["mean"]["reward"] - cen["mean"]["reward"] == pytest.approx(50.0 * 99)
+    # the validation set is the same for every run
+    a, b = S.validation_set(p)["random_01"], S.validation_set(p)["random_01"]
+    assert np.array_equal(a.q_tm, b.q_tm) and a.t_m == b.t_m and a.sigma0 == b.sigma0
+
+
+def test_costs_on_the_command_line_are_checked(trained):
+    p, _ = trained
+    assert S.parse_cost(p, "0") == 0.0
+    with pytest.raises(ValueError, match="not one of ch6.costs"):
+        S.parse_cost(p, "75")
+    with pytest.raises(ValueError, match="not one of ch6.costs"):
+        S.parse_cost(p, "50.0")  # dvc.yaml spells the run cost50
