@@ -22,7 +22,8 @@ ch9:
   eval: {n_sims: 2, checkpoint_every: 1, converged_after: 1}
 ch6:
   episodes: 3
-  costs: [0, 50]
+  costs: [0, 20, 50]
+  thesis_costs: [0, 50]
   seeds: [0]
   resume_every: 1
   naf: {net_arch: [32, 32], batch_size: 16, buffer_size: 1000, learning_starts: 10}

@@ -235,6 +235,8 @@ def test_bad_configuration_names_the_key(p):
         parse_params(merge(raw, {"ch6": {"reward": {"tau_scale": [1.0, 2.0]}}}))
     with pytest.raises(ConfigError, match="ch6"):
         parse_params(merge(raw, {"ch6": {"costs": [0, 0]}}))
+    with pytest.raises(ConfigError, match="thesis_costs"):
+        parse_params(merge(raw, {"ch6": {"costs": [0, 50], "thesis_costs": [0, 200]}}))
     with pytest.raises(ValueError, match="cost"):
         sw.make_env(p.ch5.comau, p.ch6, -1.0)
     bad = p.ch6.model_copy(update={"episode": p.ch6.episode.model_copy(update={"decision_dt": 0.05001})})
@@ -244,6 +246,7 @@ def test_bad_configuration_names_the_key(p):
 
 def test_params_yaml_holds_the_thesis_setup():
     p = load_params(ROOT / "params.yaml")
-    assert p.ch6.episodes == 500 and list(p.ch6.costs) == [0, 50, 200]
+    assert p.ch6.episodes == 500 and list(p.ch6.thesis_costs) == [0, 50, 200]
+    assert set(p.ch6.thesis_costs) <= set(p.ch6.costs)
     assert p.ch6.episode.t_final == 5.0 and p.ch6.episode.decision_dt == 0.05
     assert p.ch5.comau.sim.dt == 5e-5

@@ -112,7 +112,7 @@ def test_smoke_report_judges_chapter_6(smoke_repo):
         line = next(l for l in text.splitlines() if l.startswith(f"| {claim} |"))
         assert "not yet run" not in line, line
     assert "## Chapter 6: the DRL switching block" in text and "| 50 |" in text
-    for number in ("6_3", "6_4", "6_5", "6_6"):
+    for number in ("6_3", "6_4", "6_5", "6_6", "6_sweep"):
         assert (smoke_repo / "figures" / f"fig_{number}.png").stat().st_size > 1000, number
     from selfconf.cli import inspect
 

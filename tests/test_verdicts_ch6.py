@@ -33,8 +33,9 @@ def _cost(c, frac, switches, first=-9e3, last=-5e3, half=0.05):
                       "switches_last": [switches]}}
 
 
-def _judge(tmp_path, costs, claim):
-    write_json(tmp_path / "ch6.json", {"costs": costs, "break_even_cost": 29.0, "decisions_per_episode": 99})
+def _judge(tmp_path, costs, claim, thesis_costs=None):
+    write_json(tmp_path / "ch6.json", {"costs": costs, "break_even_cost": 29.0, "decisions_per_episode": 99,
+                                       "thesis_costs": thesis_costs or list(costs)})
     return evaluate(SPECS[claim], Metrics(tmp_path))
 
 
@@ -62,6 +63,14 @@ def test_cost_claim_not_reproduced_and_overlaps_named(tmp_path):
 def test_costs_are_ordered_by_value_not_by_name(tmp_path):
     costs = {"200": _cost(200, 0.1, 9.0), "0": _cost(0, 0.97, 1.0), "50": _cost(50, 0.4, 6.0)}
     assert _judge(tmp_path, costs, "C6.cost").verdict == "reproduced"
+
+
+def test_sweep_costs_are_reported_but_not_judged(tmp_path):
+    costs = {"0": _cost(0, 0.97, 1.0), "20": _cost(20, 0.99, 30.0), "50": _cost(50, 0.4, 6.0),
+             "200": _cost(200, 0.1, 9.0)}
+    r = _judge(tmp_path, costs, "C6.cost", thesis_costs=["0", "50", "200"])
+    assert r.verdict == "reproduced", r.why  # cost 20 would break both orderings
+    assert "every cost trained" in r.why and "20: 99% / 30" in r.why
 
 
 def test_learn_claim(tmp_path):

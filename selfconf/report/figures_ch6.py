@@ -85,3 +85,27 @@ def fig_torques(trace: dict, path, title: str):
     axes[0].set_title(title)
     fig.tight_layout()
     save_figure(fig, path)
+
+
+def fig_cost_sweep(metrics: dict, path):
+    """Not a thesis figure: fraction of centralized decisions and switches per validation episode
+    against the cost (every cost trained; mean and 95% interval over seeds and trajectories), with
+    the break-even cost of the two fixed structures."""
+    costs = sorted(metrics["costs"].values(), key=lambda m: m["cost"])
+    x = np.array([m["cost"] for m in costs])
+    fig, axes = subplots(1, 2, width=8.0, height=3.2)
+    for ax, key, label in ((axes[0], "fraction_centralized", "centralized decisions"),
+                           (axes[1], "switches", "switches per episode")):
+        v = [m["validation"][key] for m in costs]
+        mean = np.array([s["mean"] for s in v])
+        lo, hi = np.array([s["ci95"][0] for s in v]), np.array([s["ci95"][1] for s in v])
+        ax.errorbar(x, mean, yerr=[mean - lo, hi - mean], marker="o", color=MEAS_COLOR, capsize=3)
+        ax.axvline(metrics["break_even_cost"], color=REF_COLOR, ls="--", lw=0.9, label="break-even cost")
+        ax.set_xscale("symlog", linthresh=10.0)
+        ax.set_xlabel("cost of the centralized structure")
+        ax.set_ylabel(label)
+    axes[0].set_ylim(-0.05, 1.05)
+    axes[0].legend(loc="upper right")
+    fig.suptitle("Chapter 6 cost sweep (ours): the validated policy against the cost", fontsize=9)
+    fig.tight_layout()
+    save_figure(fig, path)

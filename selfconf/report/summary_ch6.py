@@ -107,7 +107,8 @@ def summary(p: Params) -> tuple[dict, dict, dict]:
     c0 = float(next(iter(fixed)))
     # per decision, without the cost term: (R_cen + c0 * n_dec * frac_cen) - R_dec, frac_cen = 1 for always-centralized
     break_even = ((first["centralized"]["mean"]["reward"] + c0 * n_dec) - first["decentralized"]["mean"]["reward"]) / n_dec
-    metrics = {"costs": costs, "break_even_cost": float(break_even), "decisions_per_episode": n_dec,
+    metrics = {"costs": costs, "thesis_costs": [cost_text(c) for c in p.ch6.thesis_costs],
+               "break_even_cost": float(break_even), "decisions_per_episode": n_dec,
                "fixed_terms": {name: {k: v for k, v in first[name]["mean"].items() if k.startswith("r_")}
                                for name in FIXED}}
     return metrics, runs, fixed

@@ -1,6 +1,7 @@
 """Chapter 6 claim verdicts (the DRL switching block), computed from ``metrics/ch6.json``.
 
-``ch6.json`` (written by ``pipeline/ch6_summary.py``): ``costs.<cost>`` with ``validation``
+``ch6.json`` (written by ``pipeline/ch6_summary.py``): ``thesis_costs`` (the claim's costs, the
+others are our sweep) and ``costs.<cost>`` with ``validation``
 (``fraction_centralized``, ``switches``, ``reward``: each ``{mean, ci95, per_seed, seed_std}`` over
 seeds x validation trajectories), ``fixed_reward`` / ``best_fixed`` / ``reward_minus_best_fixed``
 (the fixed-structure baselines) and ``learn`` (trend start/end, first/last-episode means and
@@ -16,9 +17,17 @@ from selfconf.report.claims import ClaimResult, Metrics, checks_result, claim, f
 ALWAYS = 0.9
 
 
-def _costs(metrics: Metrics) -> dict:
-    costs = metrics.get("ch6")["costs"]
-    return dict(sorted(costs.items(), key=lambda kv: kv[1]["cost"]))
+def _costs(metrics: Metrics, thesis_only: bool = True) -> dict:
+    """The cost entries by increasing cost: the thesis' costs only (``thesis_costs``), or all."""
+    ch6 = metrics.get("ch6")
+    keep = set(ch6.get("thesis_costs", ch6["costs"])) if thesis_only else set(ch6["costs"])
+    return dict(sorted(((k, v) for k, v in ch6["costs"].items() if k in keep), key=lambda kv: kv[1]["cost"]))
+
+
+def _sweep(metrics: Metrics) -> str:
+    """The centralized fraction and switches at every cost trained, thesis' or not."""
+    return ", ".join(f"{c}: {m['validation']['fraction_centralized']['mean']:.0%} / {fmt(m['validation']['switches']['mean'])}"
+                     for c, m in _costs(metrics, thesis_only=False).items())
 
 
 def _overlap(a: dict, b: dict) -> bool:
@@ -49,6 +58,8 @@ def c6_cost(metrics: Metrics, spec: dict) -> ClaimResult:
     why = res.why + f"; break-even cost (always-cen. vs always-dec., per decision) {fmt(metrics.get('ch6')['break_even_cost'])}"
     if spread:
         why += "; 95% intervals overlap (seed spread as large as the effect): " + ", ".join(spread)
+    if len(_costs(metrics, thesis_only=False)) > len(costs):
+        why += f"; every cost trained (centralized / switches): {_sweep(metrics)}"
     return ClaimResult(res.reproduced, res.verdict, why)
 
 
