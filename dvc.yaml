@@ -261,6 +261,8 @@ stages:
           cache: false
       - ${figures_dir}/fig_6_6.png:
           cache: false
+      - ${figures_dir}/fig_6_sweep.png:
+          cache: false
 
   ch9_reward_surfaces:
     cmd: python pipeline/ch9_reward_surfaces.py

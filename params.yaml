@@ -79,7 +79,8 @@ ch5:
 
 ch6:                       # Chapter 6: DRL switching block (Sec 6.3-6.4); plant, gains, dt from ch5.comau
   episodes: 500            # Sec 6.4
-  costs: [0, 50, 200]      # cost of the centralized structure in (6.17), Fig 6.4
+  costs: [0, 10, 20, 30, 50, 200]   # cost of the centralized structure in (6.17); 10-30: our sweep
+  thesis_costs: [0, 50, 200]         # Figs 6.4-6.6 and claim C6.cost
   seeds: [0, 1, 2]
   resume_every: 50         # ours
   reward:                  # (6.17); the scales that normalise each term are ours

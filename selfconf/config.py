@@ -535,7 +535,9 @@ class Ch6Cfg(Strict):
 
     episodes: PosInt = 500                       #: Sec 6.4
     #: Fig 6.4. Ints stay ints: a run is named ``cost<str(value)>``, as dvc.yaml's matrix spells it.
-    costs: tuple[Annotated[int, Field(ge=0)] | NonNegFloat, ...] = (0, 50, 200)
+    costs: tuple[Annotated[int, Field(ge=0)] | NonNegFloat, ...] = (0, 10, 20, 30, 50, 200)
+    #: The costs of the thesis (Figs 6.4-6.6, claim C6.cost); the others of ``costs`` form a sweep (ours).
+    thesis_costs: tuple[Annotated[int, Field(ge=0)] | NonNegFloat, ...] = (0, 50, 200)
     seeds: tuple[Annotated[int, Field(ge=0)], ...] = (0, 1, 2)
     resume_every: PosInt = 50
     reward: SwitchingRewardCfg = SwitchingRewardCfg()
@@ -550,6 +552,9 @@ class Ch6Cfg(Strict):
         for name, vals in (("seeds", self.seeds), ("costs", self.costs)):
             if len(set(vals)) != len(vals):
                 raise ValueError(f"{name} must be distinct (got {list(vals)})")
+        missing = [c for c in self.thesis_costs if c not in self.costs]
+        if missing or not self.thesis_costs:
+            raise ValueError(f"thesis_costs {list(self.thesis_costs)} must be a non-empty subset of costs {list(self.costs)}")
         return self
 
 
