@@ -23,9 +23,10 @@ def _s(mean, half=0.05):
 
 def _cost(c, frac, switches, first=-9e3, last=-5e3, half=0.05):
     return {"cost": float(c),
-            "validation": {"fraction_centralized": _s(frac, half), "switches": _s(switches, half),
-                           "reward": _s(-6e3, 100.0)},
-            "figure_trajectory": {"fraction_centralized": [frac], "switches": [switches], "reward": [-6e3]},
+            "validation": {"fraction_centralized": _s(frac, half), "policy_switches": _s(switches, half),
+                           "switches": _s(switches + 0.5, half), "reward": _s(-6e3, 100.0)},
+            "figure_trajectory": {"fraction_centralized": [frac], "switches": [switches + 0.5],
+                                  "policy_switches": [switches], "reward": [-6e3]},
             "fixed_reward": {"decentralized": -7e3, "centralized": -6.5e3}, "best_fixed": "centralized",
             "reward_minus_best_fixed": _s(500.0),
             "learn": {"trend_start": [first], "trend_end": [last], "reward_first": [first], "reward_last": [last],

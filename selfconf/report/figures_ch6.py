@@ -63,7 +63,7 @@ def fig_policies(traces: dict[str, list[dict]], metrics: dict, path, decision_dt
         ax.set_yticks([1, 2], ["dec.", "cen."])
         ax.set_ylim(0.8, 2.3)
         ax.set_title(f"cost {cost}: centralized {np.mean(fig_m['fraction_centralized']):.0%} of decisions, "
-                     f"{np.mean(fig_m['switches']):.1f} switches (mean over seeds)")
+                     f"{np.mean(fig_m['policy_switches']):.1f} switches after the first decision (mean over seeds)")
     axes[0, 0].legend(loc="center right", ncol=3)
     axes[-1, 0].set_xlabel("t (s)")
     fig.suptitle("Fig 6.5: policy on the validation trajectory (shaded: random first interval)", fontsize=9)
@@ -95,7 +95,7 @@ def fig_cost_sweep(metrics: dict, path):
     x = np.array([m["cost"] for m in costs])
     fig, axes = subplots(1, 2, width=8.0, height=3.2)
     for ax, key, label in ((axes[0], "fraction_centralized", "centralized decisions"),
-                           (axes[1], "switches", "switches per episode")):
+                           (axes[1], "policy_switches", "switches per episode")):
         v = [m["validation"][key] for m in costs]
         mean = np.array([s["mean"] for s in v])
         lo, hi = np.array([s["ci95"][0] for s in v]), np.array([s["ci95"][1] for s in v])

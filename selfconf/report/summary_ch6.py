@@ -8,8 +8,9 @@ Definitions:
   of reward with episode is positive.
 - Validation (Fig 6.5, C6.cost): the greedy policy on the validation set (the figure trajectory
   plus ``n_random`` random TVPs, the same for every run): fraction of the 99 decisions that chose
-  the centralized structure, number of switches (decisions whose structure differs from the
-  previous interval's, the random first interval included), cumulative reward. Intervals are over
+  the centralized structure, number of switches (``switches``: decisions whose structure differs
+  from the previous interval's, the random first interval included; ``policy_switches``: changes
+  between the agent's own decisions, what C6.cost judges), cumulative reward. Intervals are over
   seeds with trajectories nested inside (stratified bootstrap).
 - Fixed structures: always decentralized and always centralized on the same validation set.
   ``break_even_cost`` is their reward difference per decision without the cost term: below it,
@@ -78,9 +79,9 @@ def _per_traj(run: dict, key: str) -> list[float]:
 
 def cost_metrics(runs: list[dict], fixed: dict[str, dict], figure_trajectory: str, degree: int) -> dict:
     """Validation and learning indicators of one cost over its seeds."""
-    val = {key: summarise([_per_traj(r, key) for r in runs]) for key in ("fraction_centralized", "switches", "reward")}
-    fig = {key: [float(r["eval"]["trajectories"][figure_trajectory][key]) for r in runs]
-           for key in ("fraction_centralized", "switches", "reward")}
+    keys = ("fraction_centralized", "switches", "policy_switches", "reward")
+    val = {key: summarise([_per_traj(r, key) for r in runs]) for key in keys}
+    fig = {key: [float(r["eval"]["trajectories"][figure_trajectory][key]) for r in runs] for key in keys}
     fixed_reward = {name: f["mean"]["reward"] for name, f in fixed.items()}
     best = max(fixed_reward, key=fixed_reward.get)
     gain = [float(np.mean(np.array(_per_traj(r, "reward")) -

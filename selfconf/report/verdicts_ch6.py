@@ -26,7 +26,7 @@ def _costs(metrics: Metrics, thesis_only: bool = True) -> dict:
 
 def _sweep(metrics: Metrics) -> str:
     """The centralized fraction and switches at every cost trained, thesis' or not."""
-    return ", ".join(f"{c}: {m['validation']['fraction_centralized']['mean']:.0%} / {fmt(m['validation']['switches']['mean'])}"
+    return ", ".join(f"{c}: {m['validation']['fraction_centralized']['mean']:.0%} / {fmt(m['validation']['policy_switches']['mean'])}"
                      for c, m in _costs(metrics, thesis_only=False).items())
 
 
@@ -37,12 +37,15 @@ def _overlap(a: dict, b: dict) -> bool:
 @claim("C6.cost")
 def c6_cost(metrics: Metrics, spec: dict) -> ClaimResult:
     """With the lowest cost (0) the policy is centralized in at least ``ALWAYS`` of the decisions;
-    the centralized fraction falls and the number of switches rises from each cost to the next
-    (means over seeds and validation trajectories). Overlapping 95% intervals are named."""
+    the centralized fraction falls and the number of switches between the agent's decisions
+    rises from each cost to the next (means over seeds and validation trajectories; the first
+    decision, which may undo the random initial structure, is not counted). Overlapping 95%
+    intervals are named."""
     costs = _costs(metrics)
     names = list(costs)
     frac = {c: costs[c]["validation"]["fraction_centralized"] for c in names}
-    sw = {c: costs[c]["validation"]["switches"] for c in names}
+    sw = {c: costs[c]["validation"]["policy_switches"] for c in names}
+    sw_all = {c: costs[c]["validation"]["switches"]["mean"] for c in names}
     low = names[0]
     checks = [(f"cost {low}: centralized {frac[low]['mean']:.0%} >= {ALWAYS:.0%}", frac[low]["mean"] >= ALWAYS)]
     spread = []
@@ -55,7 +58,9 @@ def c6_cost(metrics: Metrics, spec: dict) -> ClaimResult:
     shown = "; ".join(f"cost {c}: centralized {frac[c]['mean']:.0%} [{frac[c]['ci95'][0]:.0%}, {frac[c]['ci95'][1]:.0%}], "
                       f"{fmt(sw[c]['mean'])} [{fmt(sw[c]['ci95'][0])}, {fmt(sw[c]['ci95'][1])}] switches" for c in names)
     res = checks_result(checks, shown)
-    why = res.why + f"; break-even cost (always-cen. vs always-dec., per decision) {fmt(metrics.get('ch6')['break_even_cost'])}"
+    why = res.why + "; switches counting the first decision against the random initial structure: " + \
+        ", ".join(f"cost {c} {fmt(sw_all[c])}" for c in names)
+    why += f"; break-even cost (always-cen. vs always-dec., per decision) {fmt(metrics.get('ch6')['break_even_cost'])}"
     if spread:
         why += "; 95% intervals overlap (seed spread as large as the effect): " + ", ".join(spread)
     if len(_costs(metrics, thesis_only=False)) > len(costs):
@@ -93,11 +98,11 @@ def ch6_table(ch6: dict) -> list[str]:
     rows = []
     for c, m in sorted(ch6["costs"].items(), key=lambda kv: kv[1]["cost"]):
         v, L = m["validation"], m["learn"]
-        rows.append([c, ci(v["fraction_centralized"], pct0), ci(v["switches"]), ci(v["reward"]),
+        rows.append([c, ci(v["fraction_centralized"], pct0), ci(v["policy_switches"]), fmt(v["switches"]["mean"]), ci(v["reward"]),
                      fmt(m["fixed_reward"]["decentralized"]), fmt(m["fixed_reward"]["centralized"]),
                      fmt(m["reward_minus_best_fixed"]["mean"]),
                      f"{fmt(sum(L['reward_first']) / len(L['reward_first']))} -> {fmt(sum(L['reward_last']) / len(L['reward_last']))}"])
-    header = ["cost", "centralized decisions", "switches per episode", "validation reward",
+    header = ["cost", "centralized decisions", "switches per episode", "with the first decision", "validation reward",
               "always dec.", "always cen.", "policy - best fixed", "training reward first -> last episodes"]
     return table(header, rows) + [
         "", f"Validation: the figure trajectory and the random ones of `ch6.validation`, "

@@ -131,7 +131,8 @@ def validation_set(p: Params) -> dict[str, sw.EpisodeSpec]:
 def rollout(p: Params, cost: float, trajectory, act: Callable[[np.ndarray], np.ndarray],
             trace_every: int = 0) -> dict:
     """One validation episode on ``trajectory`` with actions ``act(obs)``: total reward, fraction
-    centralized, switches, mean reward terms, per-decision sigma and reward, and (with
+    centralized, switches (``switches`` counts the first decision against the random initial
+    structure, ``policy_switches`` only changes between the agent's decisions), mean reward terms, per-decision sigma and reward, and (with
     ``trace_every``) the simulation trace."""
     env = make_gym(p, cost, 0, trajectory=trajectory, trace_every=trace_every)
     obs, _ = env.reset(seed=0)
@@ -149,6 +150,8 @@ def rollout(p: Params, cost: float, trajectory, act: Callable[[np.ndarray], np.n
     res = {
         "reward": float(np.sum(rewards)), "fraction_centralized": float(np.mean(sig == sw.CENTRALIZED)),
         "switches": int(sum(i["switched"] for i in infos)), "sigma0": int(spec.sigma0),
+        # between the agent's own decisions: without the first one, which may undo the random sigma0
+        "policy_switches": int(np.count_nonzero(np.diff(sig))),
         **{k: float(np.mean([i[k] for i in infos])) for k in SwitchingStats.TERMS},
         "decision_sigma": sig, "decision_reward": np.array(rewards),
     }
@@ -163,7 +166,7 @@ def greedy(model: NAF) -> Callable[[np.ndarray], np.ndarray]:
 
 
 def _summaries(runs: dict[str, dict]) -> dict:
-    scal = ("reward", "fraction_centralized", "switches", "sigma0", *SwitchingStats.TERMS)
+    scal = ("reward", "fraction_centralized", "switches", "policy_switches", "sigma0", *SwitchingStats.TERMS)
     per = {name: {k: r[k] for k in scal} for name, r in runs.items()}
     mean = {k: float(np.mean([r[k] for r in per.values()])) for k in scal if k != "sigma0"}
     return {"trajectories": per, "mean": mean}
