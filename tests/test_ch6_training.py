@@ -73,10 +73,12 @@ def test_validation_and_fixed_structures(trained):
     assert again == summary  # deterministic
     cen, _ = S.fixed_structure(p, 50.0, "centralized")
     dec, _ = S.fixed_structure(p, 50.0, "decentralized")
-    assert cen["mean"]["fraction_centralized"] == 1.0 and cen["mean"]["switches"] == 0
+    assert cen["mean"]["fraction_centralized"] == 1.0 and cen["mean"]["policy_switches"] == 0
+    assert cen["trajectories"]["fig_6_3"]["switches"] == 1  # its sigma0 = 1: the first decision switches
     for t in summary["trajectories"].values():
         assert t["policy_switches"] <= t["switches"] <= t["policy_switches"] + 1
-    assert dec["mean"]["fraction_centralized"] == 0.0 and dec["mean"]["switches"] == 0
+    assert dec["mean"]["fraction_centralized"] == 0.0 and dec["mean"]["policy_switches"] == 0
+    assert dec["trajectories"]["fig_6_3"]["switches"] == 0
     # the cost term: 50 per centralized decision, 99 decisions
     cen0, _ = S.fixed_structure(p, 0.0, "centralized")
     assert cen0["mean"]["reward"] - cen["mean"]["reward"] == pytest.approx(50.0 * 99)

@@ -36,11 +36,11 @@ import mujoco
 import numpy as np
 from dm_control import mujoco as dm_mujoco
 from dm_control.rl import control
-from dm_control.suite import base
 from dm_env import specs
 
 from selfconf.config import EnvCfg, RewardCfg, SceneCfg, TaskCfg
 from selfconf.envs import reward as reward_mod
+from selfconf.envs.seeding import SeededTask
 from selfconf.robots import comau_smart3 as robot
 
 #: Observation keys of (9.4), in order, with their sizes.
@@ -138,13 +138,12 @@ class Physics(dm_mujoco.Physics):
         return best
 
 
-class CollisionAvoidance(base.Task):
+class CollisionAvoidance(SeededTask):
     """One case of Sec 9.4: reach the target with the tool tip, keep the arm off the obstacle."""
 
     def __init__(self, task: TaskCfg, scene: SceneCfg, env: EnvCfg, reward: RewardCfg,
                  random: int | np.random.Generator | None = None):
-        super().__init__(random=0)  # dm_control's RandomState is replaced by a Generator below
-        self.reseed(random)
+        super().__init__(random)
         self.cfg, self.scene, self.env, self.reward_cfg = task, scene, env, reward
         lim = robot.joint_limits()
         self._q_lo, self._q_hi = lim[:, 0].copy(), lim[:, 1].copy()
@@ -168,15 +167,6 @@ class CollisionAvoidance(base.Task):
         self._reward = 0.0
         self.last_info: dict = {}
 
-    # -- randomness ---------------------------------------------------------------------------
-    @property
-    def random(self) -> np.random.Generator:
-        """The task's only source of randomness."""
-        return self._random
-
-    def reseed(self, seed: int | np.random.Generator | None) -> None:
-        """Replace the generator (``numpy.random.default_rng(seed)``, or the Generator given)."""
-        self._random = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
 
     # -- spec -----------------------------------------------------------------------------------
     def action_spec(self, physics):

@@ -47,13 +47,13 @@ from dataclasses import dataclass
 
 import numpy as np
 from dm_control.rl import control
-from dm_control.suite import base
 from dm_env import specs
 
 from selfconf.config import Ch6Cfg, ComauCaseCfg, SwitchingRewardCfg, SwitchingTrajectoryCfg, deg2rad
 from selfconf.control import switched as core
 from selfconf.control.cases import out_and_back
 from selfconf.control.switched import Reference
+from selfconf.envs.seeding import SeededTask
 from selfconf.robots.planar import PlanarRobot, comau_planar
 
 #: Observation keys of (6.15), in order (3 values each).
@@ -265,7 +265,7 @@ class SwitchingPhysics(control.Physics):
         return {"t": t, "sigma": sig, **{name: L[i] for i, name in enumerate(core.LOG_SIGNALS)}}
 
 
-class ISMSwitching(base.Task):
+class ISMSwitching(SeededTask):
     """Choose the control structure every ``decision_dt`` (Secs 6.2.3-6.3)."""
 
     def __init__(self, cfg: Ch6Cfg, cost: float, n_sub_steps: int, cruise_factor: float,
@@ -284,14 +284,6 @@ class ISMSwitching(base.Task):
         self._reward = 0.0
         self.last_info: dict = {}
 
-    @property
-    def random(self) -> np.random.Generator:
-        """The task's only source of randomness."""
-        return self._random
-
-    def reseed(self, seed: int | np.random.Generator | None) -> None:
-        """Replace the generator (``numpy.random.default_rng(seed)``, or the Generator given)."""
-        self._random = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
 
     def action_spec(self, physics):
         return specs.BoundedArray(shape=(1,), dtype=np.float64, minimum=1.0, maximum=2.0,

@@ -13,7 +13,6 @@ way dvc.yaml spells them.
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import json
 from pathlib import Path
@@ -192,9 +191,8 @@ def validate(p: Params, cost: float, act: Callable[[np.ndarray], np.ndarray], pr
 
 
 def fixed_structure(p: Params, cost: float, structure: str) -> tuple[dict, dict]:
-    """:func:`validate` for a structure that never changes (``decentralized`` or ``centralized``,
-    the first interval included)."""
+    """:func:`validate` for the policy that always chooses ``structure`` (``decentralized`` or
+    ``centralized``) on the same episodes as the agents: after the same random first interval, so
+    that its reward compares with theirs."""
     a = np.array([FIXED[structure]], dtype=np.float32)
-    sigma = sw.structure_from_action(a)
-    trajs = {k: dataclasses.replace(t, sigma0=sigma) for k, t in validation_set(p).items()}
-    return validate(p, cost, lambda obs: a, trajectories=trajs)
+    return validate(p, cost, lambda obs: a)
