@@ -95,6 +95,21 @@ def test_results_table_lists_every_cost():
     assert "Break-even cost" in lines[-1]
 
 
+def test_break_even_cost_and_its_scale_sensitivity():
+    from selfconf.config import SwitchingRewardCfg
+    from selfconf.report.summary_ch6 import break_even_costs
+
+    terms = {"decentralized": {"r_tau": 0.35, "r_e": 0.004, "r_ed": 0.019, "r_edd": 0.32},
+             "centralized": {"r_tau": 0.35, "r_e": 0.012, "r_ed": 0.019, "r_edd": 0.02}}
+    be = break_even_costs(terms, SwitchingRewardCfg())
+    assert be["break_even_cost"] == pytest.approx(500 * -0.008 + 100 * 0.30)  # c2, c4 of (6.17)
+    s = be["scale_sensitivity"]["edd_scale"]
+    assert s["1"] == pytest.approx(be["break_even_cost"])
+    assert s["0.333"] == pytest.approx(500 * -0.008 + 3 * 100 * 0.30)  # a smaller scale weighs e_ddot 3x
+    lines = verdicts_ch6.ch6_table({"costs": {"0": _cost(0, 0.97, 1.0)}, "decisions_per_episode": 99, **be})
+    assert any(l.startswith("| edd_scale |") for l in lines)
+
+
 def test_trend_is_a_least_squares_polynomial():
     x = np.arange(1, 101, dtype=float)
     y = -1e4 + 30 * x - 0.1 * x ** 2

@@ -14,7 +14,8 @@ Definitions:
   seeds with trajectories nested inside (stratified bootstrap).
 - Fixed structures: always decentralized and always centralized on the same validation set.
   ``break_even_cost`` is their reward difference per decision without the cost term: below it,
-  always-centralized beats always-decentralized on average.
+  always-centralized beats always-decentralized on average. ``scale_sensitivity`` gives it with one
+  normalisation scale of (6.17) at a time divided or multiplied by 3 (the scales are ours).
 """
 
 from __future__ import annotations
@@ -96,6 +97,24 @@ def fixed_runs(p: Params) -> dict[str, dict[str, dict]]:
     return {cost_text(c): {name: fixed_structure(p, float(c), name)[0] for name in FIXED} for c in p.ch6.costs}
 
 
+#: Multipliers of one normalisation scale at a time for the break-even sensitivity (ours).
+SCALE_MULTIPLIERS = (1 / 3, 1.0, 3.0)
+#: (6.17)'s term, its weight and the scale that normalises it.
+TERMS = (("r_tau", "c1", "tau_scale"), ("r_e", "c2", "e_scale"), ("r_ed", "c3", "ed_scale"), ("r_edd", "c4", "edd_scale"))
+
+
+def break_even_costs(fixed_terms: dict[str, dict[str, float]], reward) -> dict:
+    """The cost per decision below which always-centralized beats always-decentralized:
+    sum_x c_x (r_x,dec - r_x,cen) over the terms of (6.17), from the fixed structures' mean terms;
+    and the same with one scale at a time multiplied by each of ``SCALE_MULTIPLIERS`` (each term is
+    a norm of values divided by its scale, so it scales exactly by 1 / multiplier)."""
+    dec, cen = fixed_terms["decentralized"], fixed_terms["centralized"]
+    gap = {term: getattr(reward, c) * (dec[term] - cen[term]) for term, c, _ in TERMS}
+    base = sum(gap.values())
+    sens = {scale: {f"{m:.3g}": base - gap[term] + gap[term] / m for m in SCALE_MULTIPLIERS} for term, _, scale in TERMS}
+    return {"break_even_cost": float(base), "by_term": gap, "scale_sensitivity": sens}
+
+
 def summary(p: Params) -> tuple[dict, dict, dict]:
     """(metrics for ``ch6.json``, the runs by cost, the fixed-structure baselines by cost)."""
     runs = load_runs(p)
@@ -104,12 +123,8 @@ def summary(p: Params) -> tuple[dict, dict, dict]:
                                                        p.ch6.trend_degree)}
              for text in runs}
     first = fixed[next(iter(fixed))]
-    n_dec = p.ch6.episode.n_decisions - 1
-    c0 = float(next(iter(fixed)))
-    # per decision, without the cost term: (R_cen + c0 * n_dec * frac_cen) - R_dec, frac_cen = 1 for always-centralized
-    break_even = ((first["centralized"]["mean"]["reward"] + c0 * n_dec) - first["decentralized"]["mean"]["reward"]) / n_dec
+    terms = {name: {k: v for k, v in first[name]["mean"].items() if k.startswith("r_")} for name in FIXED}
     metrics = {"costs": costs, "thesis_costs": [cost_text(c) for c in p.ch6.thesis_costs],
-               "break_even_cost": float(break_even), "decisions_per_episode": n_dec,
-               "fixed_terms": {name: {k: v for k, v in first[name]["mean"].items() if k.startswith("r_")}
-                               for name in FIXED}}
+               "decisions_per_episode": p.ch6.episode.n_decisions - 1, "fixed_terms": terms,
+               **break_even_costs(terms, p.ch6.reward)}
     return metrics, runs, fixed

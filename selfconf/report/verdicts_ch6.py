@@ -60,7 +60,11 @@ def c6_cost(metrics: Metrics, spec: dict) -> ClaimResult:
     res = checks_result(checks, shown)
     why = res.why + "; switches counting the first decision against the random initial structure: " + \
         ", ".join(f"cost {c} {fmt(sw_all[c])}" for c in names)
-    why += f"; break-even cost (always-cen. vs always-dec., per decision) {fmt(metrics.get('ch6')['break_even_cost'])}"
+    ch6 = metrics.get("ch6")
+    why += f"; break-even cost (always-cen. vs always-dec., per decision) {fmt(ch6['break_even_cost'])}"
+    sens = [x for per in ch6.get("scale_sensitivity", {}).values() for x in per.values()]
+    if sens:
+        why += f" (from {fmt(min(sens))} to {fmt(max(sens))} when one normalisation scale of (6.17) changes 3x)"
     if spread:
         why += "; 95% intervals overlap (seed spread as large as the effect): " + ", ".join(spread)
     if len(_costs(metrics, thesis_only=False)) > len(costs):
@@ -104,7 +108,15 @@ def ch6_table(ch6: dict) -> list[str]:
                      f"{fmt(sum(L['reward_first']) / len(L['reward_first']))} -> {fmt(sum(L['reward_last']) / len(L['reward_last']))}"])
     header = ["cost", "centralized decisions", "switches per episode", "with the first decision", "validation reward",
               "always dec.", "always cen.", "policy - best fixed", "training reward first -> last episodes"]
-    return table(header, rows) + [
+    out = table(header, rows) + [
         "", f"Validation: the figure trajectory and the random ones of `ch6.validation`, "
             f"{ch6['decisions_per_episode']} decisions each; mean [95% CI] over seeds and trajectories. "
             f"Break-even cost of always-centralized against always-decentralized: {fmt(ch6['break_even_cost'])} per decision."]
+    sens = ch6.get("scale_sensitivity")
+    if sens:
+        mults = list(next(iter(sens.values())))
+        out += ["", "The break-even cost depends on the normalisation of (6.17), whose scales are ours (D6.3): "
+                "here with one scale at a time multiplied as shown (costs 50 and 200 are only 'high' "
+                "relative to it).", "",
+                *table(["scale", *(f"x {m}" for m in mults)], [[k, *(fmt(v[m]) for m in mults)] for k, v in sens.items()])]
+    return out
