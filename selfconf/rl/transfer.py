@@ -1,0 +1,131 @@
+"""Transfer learning for NAF (Chapter 10): model transfer, experience transfer, or both.
+
+* Model transfer (Algorithm 2, line 1): the Q network, online and target, and the input normaliser
+  start from a source run's ``weights.npz`` (:func:`transfer_model`).
+* Experience transfer (Algorithm 2, line 3): the replay buffer starts with the source run's
+  transitions (its ``replay_buffer.pkl``), in a buffer with room for those and the new training's
+  own (:func:`transfer_experience`); the new transitions are appended after them, and nothing is
+  overwritten while the buffer holds both.
+
+A source whose observation or action shape differs from the target task's stops with an error
+naming both shapes; a missing or unreadable source file stops with an error naming the file.
+Nothing here ever falls back to an ex-novo training.
+
+``learn()`` restarts SB3's step counter, so ``learning_starts`` (the uniform-random warm-up) would
+run again after a transfer: the caller chooses it deliberately (:func:`make_transfer_agent`).
+"""
+
+from __future__ import annotations
+
+import pickle
+from pathlib import Path
+
+import numpy as np
+from stable_baselines3.common.buffers import ReplayBuffer
+
+from selfconf.rl.naf import NAF
+from selfconf.rl.training import load_weights
+
+MODES = ("ex_novo", "model", "experience", "both")
+
+
+def _check_mode(mode: str) -> None:
+    if mode not in MODES:
+        raise ValueError(f"transfer mode must be one of {MODES}, got {mode!r}")
+
+
+def uses_model(mode: str) -> bool:
+    _check_mode(mode)
+    return mode in ("model", "both")
+
+
+def uses_experience(mode: str) -> bool:
+    _check_mode(mode)
+    return mode in ("experience", "both")
+
+
+def read_buffer(path) -> ReplayBuffer:
+    """A source run's ``replay_buffer.pkl``, checked to be an SB3 replay buffer."""
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"{path}: no such replay buffer (train the source run first)")
+    try:
+        with open(path, "rb") as fh:
+            buf = pickle.load(fh)
+    except Exception as exc:  # truncated or foreign file
+        raise ValueError(f"{path}: not a readable replay buffer ({exc})") from exc
+    if not isinstance(buf, ReplayBuffer):
+        raise ValueError(f"{path}: holds a {type(buf).__name__}, not a stable-baselines3 ReplayBuffer")
+    return buf
+
+
+def _shape(space) -> tuple[int, ...]:
+    return tuple(int(s) for s in space.shape)
+
+
+def check_spaces(source: ReplayBuffer, model: NAF, what) -> None:
+    """Raise if the source's observation or action shape differs from ``model``'s."""
+    for name, src, dst in (("observation", source.obs_shape, _shape(model.observation_space)),
+                           ("action", (source.action_dim,), _shape(model.action_space))):
+        if tuple(src) != tuple(dst):
+            raise ValueError(f"{what}: source {name} shape {tuple(src)} does not match the target task's {tuple(dst)}")
+
+
+def stored(buf: ReplayBuffer) -> int:
+    """Transitions a (single-environment) buffer holds."""
+    return buf.buffer_size if buf.full else buf.pos
+
+
+def transfer_experience(model: NAF, buffer_path) -> int:
+    """Prefill ``model``'s replay buffer with every transition of ``buffer_path``; returns how many.
+
+    The target buffer must have room for the source's transitions plus the new training's (its
+    ``buffer_size`` is the caller's choice); the copy keeps the source's order, and the new
+    transitions follow."""
+    src = read_buffer(buffer_path)
+    check_spaces(src, model, buffer_path)
+    dst = model.replay_buffer
+    if src.n_envs != 1 or dst.n_envs != 1:
+        raise ValueError(f"{buffer_path}: experience transfer needs single-environment buffers "
+                         f"(source {src.n_envs}, target {dst.n_envs})")
+    n = stored(src)
+    if stored(dst) != 0:
+        raise ValueError("experience transfer must happen before the target training stores anything")
+    if n >= dst.buffer_size:
+        raise ValueError(f"{buffer_path}: {n} source transitions leave no room in a buffer of {dst.buffer_size}")
+    order = np.arange(n) if not src.full else (np.arange(n) + src.pos) % n  # oldest first
+    for name in ("observations", "next_observations", "actions", "rewards", "dones", "timeouts"):
+        getattr(dst, name)[:n] = getattr(src, name)[order]
+    dst.pos, dst.full = n, False
+    return n
+
+
+def transfer_model(model: NAF, weights_path) -> NAF:
+    """Start ``model``'s Q network (online and target) and normaliser from ``weights_path``
+    (:func:`selfconf.rl.training.load_weights` names the file and any tensor that does not fit)."""
+    return load_weights(model, weights_path)
+
+
+def make_transfer_agent(make_agent, mode: str, weights_path=None, buffer_path=None, learning_starts: int = 0):
+    """Wrap ``make_agent(vec_env) -> NAF`` so that the new agent gets ``mode``'s transfer; with a
+    transfer, ``learning_starts`` replaces the agent's warm-up (learn() restarts its counter).
+    Returns ``(factory, info)``; ``info`` receives how many transitions were transferred."""
+    _check_mode(mode)
+    if uses_model(mode) and weights_path is None:
+        raise ValueError(f"transfer mode {mode!r} needs the source's weights.npz")
+    if uses_experience(mode) and buffer_path is None:
+        raise ValueError(f"transfer mode {mode!r} needs the source's replay_buffer.pkl")
+    info: dict = {"mode": mode, "transitions": 0}
+
+    def factory(vec) -> NAF:
+        model = make_agent(vec)
+        if mode == "ex_novo":
+            return model
+        if uses_model(mode):
+            transfer_model(model, weights_path)
+        if uses_experience(mode):
+            info["transitions"] = transfer_experience(model, buffer_path)
+        model.learning_starts = int(learning_starts)
+        return model
+
+    return factory, info

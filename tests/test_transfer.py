@@ -1,0 +1,124 @@
+"""Transfer learning (Chapter 10): weights really copied, buffer really prefilled, shapes and
+files checked, the warm-up chosen deliberately."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from conftest import merge, smoke_params_dict
+from selfconf.config import parse_params
+from selfconf.rl import transfer as T
+from selfconf.rl.training import (BUFFER, WEIGHTS, RunPaths, make_agent, make_gym, policy_state, train, train_naf,
+                                  config_key, ReachingStats)
+
+
+@pytest.fixture(scope="module")
+def source(tmp_path_factory):
+    """A 3-episode Case 3 training: the source of every transfer here."""
+    cfg = parse_params(smoke_params_dict()).ch9
+    paths = RunPaths(tmp_path_factory.mktemp("src"), "case3", 0)
+    train(cfg, "case3", 0, paths.train, paths.models, paths.work, progress=False)
+    return cfg, paths
+
+
+def _target(cfg, buffer_size=None):
+    c = cfg if buffer_size is None else cfg.model_copy(update={"naf": cfg.naf.model_copy(update={"buffer_size": buffer_size})})
+    env = make_gym(c, c.cases["case4"], 1)
+    return c, env, make_agent(c, env, seed=1)
+
+
+def test_model_transfer_copies_online_and_target_networks(source):
+    cfg, paths = source
+    _, _, model = _target(cfg)
+    before = policy_state(model)
+    T.transfer_model(model, paths.train / WEIGHTS)
+    after = policy_state(model)
+    with np.load(paths.train / WEIGHTS) as z:
+        for k in after:
+            np.testing.assert_array_equal(after[k], z[k], err_msg=k)
+    assert any(not np.array_equal(before[k], after[k]) for k in after if k.startswith("q_net_target"))
+    assert any(not np.array_equal(before[k], after[k]) for k in after if k.startswith("q_net."))
+
+
+def test_experience_transfer_prefills_the_buffer_and_keeps_room(source):
+    cfg, paths = source
+    src = T.read_buffer(paths.models / BUFFER)
+    n = T.stored(src)
+    assert n == cfg.episodes * cfg.env.n_steps
+    _, env, model = _target(cfg, buffer_size=2 * cfg.naf.buffer_size)
+    assert T.transfer_experience(model, paths.models / BUFFER) == n
+    dst = model.replay_buffer
+    assert dst.pos == n and not dst.full
+    for name in ("observations", "next_observations", "actions", "rewards", "dones", "timeouts"):
+        np.testing.assert_array_equal(getattr(dst, name)[:n], getattr(src, name)[:n], err_msg=name)
+    # new transitions go after the source's, which stay as they were
+    model.learning_starts = 0
+    model.learn(5, log_interval=None)
+    assert dst.pos == n + 5
+    np.testing.assert_array_equal(dst.observations[:n], src.observations[:n])
+
+
+def test_transfer_training_through_the_shared_loop(source, tmp_path):
+    cfg, paths = source
+    c, env, _ = _target(cfg, buffer_size=2 * cfg.naf.buffer_size)
+    factory, info = T.make_transfer_agent(lambda vec: make_agent(c, vec, 1), "both", paths.train / WEIGHTS,
+                                          paths.models / BUFFER, learning_starts=0)
+    out = RunPaths(tmp_path, "case4_both", 1, chapter="ch10")
+    rows = train_naf(env, factory, config_key(c, "case4", 1) + "-both", seed=1, episodes=2, n_steps=c.env.n_steps,
+                     out_dir=out.train, model_dir=out.models, work_dir=out.work, meta={"case": "case4", "seed": 1},
+                     stats=ReachingStats(), checkpoint_every=10, resume_every=10, progress=False)
+    assert len(rows) == 2 and info["transitions"] == cfg.episodes * cfg.env.n_steps
+    buf = T.read_buffer(out.models / BUFFER)
+    assert T.stored(buf) == info["transitions"] + 2 * c.env.n_steps
+    # learning starts at once (no uniform warm-up after a transfer): the loss is logged from episode 1
+    assert np.isfinite(rows[0]["loss"])
+
+
+def test_shape_mismatch_names_both_shapes(source, tmp_path):
+    cfg, paths = source
+    p = parse_params(merge(smoke_params_dict(), {"data_dir": str(tmp_path)}))
+    from selfconf.rl import switching as S
+
+    sw_model = S.make_agent(p, S.make_gym(p, 0.0, 0), 0)
+    with pytest.raises(ValueError, match=r"observation shape \(22,\) does not match the target task's \(15,\)"):
+        T.transfer_experience(sw_model, paths.models / BUFFER)
+    with pytest.raises(ValueError, match="weights do not fit"):
+        T.transfer_model(sw_model, paths.train / WEIGHTS)
+
+
+def test_missing_or_corrupt_sources_are_errors(source, tmp_path):
+    cfg, paths = source
+    _, _, model = _target(cfg, buffer_size=2 * cfg.naf.buffer_size)
+    with pytest.raises(FileNotFoundError, match="no such replay buffer"):
+        T.transfer_experience(model, tmp_path / "none.pkl")
+    bad = tmp_path / "bad.pkl"
+    bad.write_bytes(b"not a pickle")
+    with pytest.raises(ValueError, match="not a readable replay buffer"):
+        T.transfer_experience(model, bad)
+    with pytest.raises(FileNotFoundError, match="no such weights file"):
+        T.transfer_model(model, tmp_path / "none.npz")
+    torch.save({"x": 1}, tmp_path / "w.npz")
+    with pytest.raises(ValueError, match="not a readable weights file"):
+        T.transfer_model(model, tmp_path / "w.npz")
+
+
+def test_the_buffer_must_hold_both_trainings(source):
+    cfg, paths = source
+    _, _, small = _target(cfg, buffer_size=cfg.episodes * cfg.env.n_steps)
+    with pytest.raises(ValueError, match="leave no room"):
+        T.transfer_experience(small, paths.models / BUFFER)
+
+
+def test_modes_and_their_inputs(source):
+    cfg, paths = source
+    c, env, model = _target(cfg)
+    factory, _ = T.make_transfer_agent(lambda vec: model, "ex_novo")
+    assert factory(None) is model and model.learning_starts == c.naf.learning_starts  # ex novo keeps its warm-up
+    factory, _ = T.make_transfer_agent(lambda vec: model, "model", weights_path=paths.train / WEIGHTS, learning_starts=0)
+    assert factory(None).learning_starts == 0
+    with pytest.raises(ValueError, match="needs the source's replay_buffer.pkl"):
+        T.make_transfer_agent(lambda vec: model, "experience")
+    with pytest.raises(ValueError, match="transfer mode must be one of"):
+        T.make_transfer_agent(lambda vec: model, "weights")
