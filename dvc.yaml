@@ -392,6 +392,69 @@ stages:
       - ${figures_dir}/fig_9_10.png:
           cache: false
 
+  ch10_transfer:
+    matrix:
+      mode: ${ch10.table_10_1.modes}
+      seed: ${ch10.seeds}
+    cmd: python pipeline/ch10_transfer.py --mode ${item.mode} --seed ${item.seed}
+    deps:
+      - pipeline/ch10_transfer.py
+      - pipeline/_run_args.py
+      - ${data_dir}/ch9/train/${ch10.table_10_1.source}_s${item.seed}
+      - ${data_dir}/ch9/models/${ch10.table_10_1.source}_s${item.seed}
+      - selfconf/rl/transfer.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/training.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/robots/comau_smart3.py
+    params:
+      - ch9.episodes
+      - ch9.resume_every
+      - ch9.reward
+      - ch9.scene
+      - ch9.env
+      - ch9.naf
+      - ch9.eval.checkpoint_every
+      - ch9.cases.${ch10.table_10_1.source}
+      - ch9.cases.${ch10.table_10_1.target}
+      - ch10.learning_starts_after_transfer
+      - ch10.experience_buffer_size
+      - ch10.table_10_1
+    outs:
+      - ${data_dir}/ch10/train/${ch10.table_10_1.target}_from_${ch10.table_10_1.source}_${item.mode}_s${item.seed}
+      - ${data_dir}/ch10/models/${ch10.table_10_1.target}_from_${ch10.table_10_1.source}_${item.mode}_s${item.seed}
+
+  ch10_summary:
+    cmd: python pipeline/ch10_summary.py
+    deps:
+      - pipeline/ch10_summary.py
+      - ${data_dir}/ch10/train
+      - ${data_dir}/ch9/train
+      - selfconf/report/summary_ch10.py
+      - selfconf/report/figures_ch10.py
+      - selfconf/report/stats.py
+      - selfconf/report/plotting.py
+      - selfconf/config.py
+      - selfconf/io.py
+    params:
+      - ch9.seeds
+      - ch10
+    metrics:
+      - ${metrics_dir}/ch10.json:
+          cache: false
+    outs:
+      - ${figures_dir}/fig_10_2.png:
+          cache: false
+      - ${figures_dir}/fig_10_3.png:
+          cache: false
+      - ${figures_dir}/fig_10_4.png:
+          cache: false
+
   report:
     cmd: python pipeline/report.py
     deps:
@@ -410,6 +473,7 @@ stages:
       - ${metrics_dir}/ch5_sensitivity.json
       - ${metrics_dir}/ch6.json
       - ${metrics_dir}/ch9.json
+      - ${metrics_dir}/ch10.json
       - benchmarks/results/naf_peers.json
     params:
       - report

@@ -168,6 +168,13 @@ ch9:                       # Chapter 9: end-to-end collision avoidance with NAF 
     case2_random_init: {target: fixed,  obstacle: random, random_init: true}
     case4_random_init: {target: random, obstacle: random, random_init: true}
 
+ch10:                      # Chapter 10: transfer learning; training settings are ch9's
+  seeds: [0, 1, 2]         # source run case3_s<seed> -> target seed <seed>
+  window: [250, 550]       # Eqs (10.1)-(10.2): episodes 250-550
+  learning_starts_after_transfer: 0    # ours: no uniform warm-up once something is transferred
+  experience_buffer_size: 400000       # source 198,000 + own 198,000 transitions
+  table_10_1: {source: case3, target: case4, modes: [model, experience, both]}
+
 report:
   reference: data/reference/thesis_values.yaml
   claims: data/reference/claims.yaml

@@ -432,6 +432,38 @@ class Ch9Cfg(Strict):
 
 
 # --------------------------------------------------------------------------------------------
+# Chapter 10: transfer learning
+# --------------------------------------------------------------------------------------------
+class TransferCfg(Strict):
+    """One transfer study: train ``target`` starting from run ``source`` (same seed) of Chapter 9."""
+
+    source: str
+    target: str
+    modes: tuple[Literal["model", "experience", "both"], ...] = ("model", "experience", "both")
+
+
+class Ch10Cfg(Strict):
+    """Chapter 10: the Chapter 9 training (``ch9``: episodes, env, reward, NAF) started from a
+    source run's model, experience or both. Ex-novo runs are Chapter 9's own."""
+
+    seeds: tuple[Annotated[int, Field(ge=0)], ...] = (0, 1, 2)
+    #: Eqs (10.1)-(10.2): means over training episodes window[0]..window[1] (1-based, inclusive).
+    window: tuple[PosInt, PosInt] = (250, 550)
+    #: SB3's learn() restarts its step counter: the uniform-random warm-up after a transfer (ours: none,
+    #: the transferred model acts and the transferred buffer is sampled from the first step).
+    learning_starts_after_transfer: Annotated[int, Field(ge=0)] = 0
+    #: Replay capacity with experience transfer: the source's 198,000 transitions plus the new 198,000.
+    experience_buffer_size: PosInt = 400_000
+    table_10_1: TransferCfg = TransferCfg(source="case3", target="case4")
+
+    @model_validator(mode="after")
+    def _check(self) -> "Ch10Cfg":
+        if not self.window[0] <= self.window[1]:
+            raise ValueError(f"window must be (first, last) episode, got {self.window}")
+        return self
+
+
+# --------------------------------------------------------------------------------------------
 # Chapter 6: the DRL switching block
 # --------------------------------------------------------------------------------------------
 class SwitchingRewardCfg(Strict):
@@ -574,11 +606,23 @@ class Params(Strict):
     ch5: Ch5Cfg
     ch6: Ch6Cfg = Ch6Cfg()
     ch9: Ch9Cfg
+    ch10: Ch10Cfg = Ch10Cfg()
     report: ReportCfg = ReportCfg()
     #: Where stages write figures and metrics (one paths home for every stage).
     figures_dir: str = "figures"
     metrics_dir: str = "metrics"
     data_dir: str = "data"
+
+    @model_validator(mode="after")
+    def _transfer_sources(self) -> "Params":
+        t = self.ch10.table_10_1
+        for case in (t.source, t.target):
+            if case not in self.ch9.cases:
+                raise ValueError(f"ch10.table_10_1 names case {case!r}, not one of ch9.cases {sorted(self.ch9.cases)}")
+        missing = [s for s in self.ch10.seeds if s not in self.ch9.seeds]
+        if missing:
+            raise ValueError(f"ch10.seeds {missing} have no Chapter 9 source or ex-novo run (ch9.seeds {list(self.ch9.seeds)})")
+        return self
 
 
 def _format_errors(exc: ValidationError, source: str) -> str:

@@ -28,3 +28,7 @@ ch6:
   resume_every: 1
   naf: {net_arch: [32, 32], batch_size: 16, buffer_size: 1000, learning_starts: 10}
   validation: {n_random: 2}
+ch10:
+  seeds: [0]
+  window: [2, 3]
+  experience_buffer_size: 2000

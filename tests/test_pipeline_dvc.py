@@ -21,7 +21,7 @@ from conftest import ROOT, smoke_params_dict
 
 pytestmark = pytest.mark.integration
 
-GENERATED = ("figures", "metrics", "data/ch5", "data/ch6", "data/ch9", "thesis_tables.md", "dvc.lock")
+GENERATED = ("figures", "metrics", "data/ch5", "data/ch6", "data/ch9", "data/ch10", "thesis_tables.md", "dvc.lock")
 
 
 def _env() -> dict:
@@ -119,6 +119,19 @@ def test_smoke_report_judges_chapter_6(smoke_repo):
     run = smoke_repo / "data" / "ch6"
     assert "transitions: 297 of capacity" in "\n".join(inspect(run / "models" / "cost50_s0" / "replay_buffer.pkl"))
     assert "cost 50.0, seed 0, 3 episodes" in "\n".join(inspect(run / "train" / "cost50_s0" / "episodes.json"))
+
+
+def test_smoke_report_judges_chapter_10(smoke_repo):
+    text = (smoke_repo / "thesis_tables.md").read_text()
+    line = next(l for l in text.splitlines() if l.startswith("| C10.1 |"))
+    assert "not yet run" not in line, line
+    assert "### Table 10.1" in text and "| experience |" in text
+    for number in ("10_2", "10_3", "10_4"):
+        assert (smoke_repo / "figures" / f"fig_{number}.png").stat().st_size > 1000, number
+    from selfconf.cli import inspect
+
+    buf = smoke_repo / "data" / "ch10" / "models" / "case4_from_case3_experience_s0" / "replay_buffer.pkl"
+    assert "transitions: 120 of capacity 2000" in "\n".join(inspect(buf))  # 60 transferred + 60 own
 
 
 def test_bad_params_stop_before_any_output(tmp_path):

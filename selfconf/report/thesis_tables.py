@@ -19,7 +19,7 @@ from typing import Callable
 import yaml
 
 from selfconf.config import ReportCfg
-from selfconf.report import verdicts_ch6, verdicts_ch9
+from selfconf.report import verdicts_ch6, verdicts_ch9, verdicts_ch10
 from selfconf.report.claims import VERDICTS, ClaimResult, Metrics, MissingMetrics, evaluate, load_evaluators, rel_diff
 
 DEFAULT_DEVIATIONS = "data/reference/deviations.yaml"
@@ -193,6 +193,7 @@ TABLE_SECTIONS: list[TableSection] = [
     ("table_5_6", "ch5_adrc", lambda m: m["ex1"], joint_table),
     ("table_9_1", "ch9", lambda m: m, verdicts_ch9.table_9_1),
     ("table_9_2", "ch9", lambda m: m, verdicts_ch9.table_9_2),
+    ("table_10_1", "ch10", lambda m: m, verdicts_ch10.table_10_1),
 ]
 
 

@@ -1,0 +1,42 @@
+"""Figures 10.2-10.4: reward, reaching performance RMS(d_t) and collision count per training
+episode of a transfer mode against the ex-novo training (mean over seeds, 10-episode moving
+average; the thin lines are the seeds)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from selfconf.io import save_figure
+from selfconf.report.plotting import MEAS_COLOR, REF_COLOR, subplots
+
+#: Thesis figure of each transfer mode.
+MODE_FIGURES = {"model": "10.2", "experience": "10.3", "both": "10.4"}
+LABELS = {"ex_novo": "ex novo", "model": "model transfer", "experience": "experience transfer",
+          "both": "model + experience transfer"}
+
+
+def _smooth(y: np.ndarray, w: int = 10) -> np.ndarray:
+    if y.size < w:
+        return y
+    return np.convolve(y, np.ones(w) / w, mode="valid")
+
+
+def fig_transfer(runs: dict, mode: str, window: tuple[int, int], path, title: str):
+    fig, axes = subplots(3, 1, width=6.5, height=6.0, sharex=True)
+    for key, ax, label in (("reward", axes[0], "reward"), ("rms_dt", axes[1], "RMS(d_t) (m)"),
+                           ("collisions", axes[2], "collision steps")):
+        for name, color in (("ex_novo", REF_COLOR), (mode, MEAS_COLOR)):
+            Y = np.array([[r[key] for r in rows] for rows in runs[name]], float)
+            for y in Y:
+                s = _smooth(y)
+                ax.plot(np.arange(1, s.size + 1) + (y.size - s.size), s, color=color, lw=0.5, alpha=0.35)
+            m = _smooth(Y.mean(axis=0))
+            ax.plot(np.arange(1, m.size + 1) + (Y.shape[1] - m.size), m, color=color, lw=1.3,
+                    label=f"{LABELS[name]} ({len(Y)} seeds)")
+        ax.axvspan(*window, color="0.92", lw=0)
+        ax.set_ylabel(label)
+    axes[0].legend(loc="lower right")
+    axes[-1].set_xlabel("episode (shaded: the window of Eqs 10.1-10.2)")
+    axes[0].set_title(title)
+    fig.tight_layout()
+    save_figure(fig, path)

@@ -1,0 +1,71 @@
+"""Chapter 10 claim verdicts and Table 10.1, computed from ``metrics/ch10.json``.
+
+``ch10.json`` (written by ``pipeline/ch10_summary.py``): ``table_10_1.modes.<mode>`` with
+``reward`` / ``rms_dt_m`` (``{mean, ci95, per_seed, seed_std}`` over seeds, each the mean over the
+window of Eqs 10.1-10.2) and, for the transfer modes, ``d_reward_pct`` / ``d_rms_dt_pct``
+(``of_means`` plus the per-seed paired values with their interval).
+"""
+
+from __future__ import annotations
+
+from selfconf.report.claims import ClaimResult, Metrics, checks_result, claim, fmt
+
+#: The sign of Delta% the thesis reports for each mode (Table 10.1): +1 helps, -1 hurts.
+THESIS_SIGNS = {"model": -1, "experience": +1, "both": -1}
+
+
+def _modes(metrics: Metrics) -> dict:
+    return metrics.get("ch10")["table_10_1"]["modes"]
+
+
+@claim("C10.1")
+def c10_1(metrics: Metrics, spec: dict) -> ClaimResult:
+    """Each mode's Delta R% and Delta d_t% (of the seed means) has the thesis' sign; a paired
+    interval over seeds that contains 0 is named (seed spread as large as the effect)."""
+    modes = _modes(metrics)
+    checks, spread, shown = [], [], []
+    for mode, sign in THESIS_SIGNS.items():
+        if mode not in modes:
+            continue
+        m = modes[mode]
+        for key, label in (("d_reward_pct", "dR"), ("d_rms_dt_pct", "dd")):
+            d = m[key]
+            word = "helps" if sign > 0 else "hurts"
+            checks.append((f"{mode} {label} {d['of_means']:+.1f}% ({word})", d["of_means"] * sign > 0))
+            lo, hi = d["ci95"]
+            if lo <= 0 <= hi:
+                spread.append(f"{mode} {label} [{lo:+.1f}, {hi:+.1f}]%")
+        shown.append(f"{mode}: dR {m['d_reward_pct']['of_means']:+.1f}%, dd {m['d_rms_dt_pct']['of_means']:+.1f}%")
+    res = checks_result(checks, "; ".join(shown))
+    why = res.why
+    if spread:
+        why += "; paired 95% intervals over seeds contain 0 (seed spread as large as the effect): " + ", ".join(spread)
+    return ClaimResult(res.reproduced, res.verdict, why)
+
+
+def table_10_1(thesis: dict, ch10: dict) -> list[str]:
+    """Table 10.1: R and RMS(d_t) (window means, mean [95% CI] over seeds), Delta% (10.1)-(10.2)."""
+    from selfconf.report.thesis_tables import compare, table
+
+    t = ch10["table_10_1"]
+    rows = []
+    for mode in ("ex_novo", "model", "experience", "both"):
+        m = t["modes"].get(mode)
+        if m is None:
+            continue
+        r, d = m["reward"], m["rms_dt_m"]
+        cells = [mode.replace("_", "-"), compare(thesis["reward"][mode], r["mean"]),
+                 f"[{fmt(r['ci95'][0])}, {fmt(r['ci95'][1])}]", compare(thesis["rms_dt_m"][mode], d["mean"]),
+                 f"[{fmt(d['ci95'][0])}, {fmt(d['ci95'][1])}]"]
+        if mode == "ex_novo":
+            cells += ["–", "–"]
+        else:
+            dr, dd = m["d_reward_pct"], m["d_rms_dt_pct"]
+            cells += [f"{thesis['d_reward_pct'][mode]:+.2f}% / {dr['of_means']:+.1f}% [{dr['ci95'][0]:+.1f}, {dr['ci95'][1]:+.1f}]",
+                      f"{thesis['d_rms_dt_pct'][mode]:+.2f}% / {dd['of_means']:+.1f}% [{dd['ci95'][0]:+.1f}, {dd['ci95'][1]:+.1f}]"]
+        rows.append(cells)
+    header = ["training", "R", "R 95% CI", "RMS(d_t) (m)", "RMS 95% CI",
+              "dR% thesis / ours [paired 95% CI]", "dd_t% thesis / ours [paired 95% CI]"]
+    w = t["window"]
+    return table(header, rows) + ["", f"{t['target']} trained from {t['source']} (same seed); seeds {t['seeds']}; "
+                                      f"means over training episodes {w[0]}-{w[1]}; ex-novo = Chapter 9's {t['target']} runs."]

@@ -1,0 +1,67 @@
+"""Chapter 10: Eqs (10.1)-(10.2), the window means, the C10.1 verdict and Table 10.1."""
+
+from __future__ import annotations
+
+import pytest
+import yaml
+
+from conftest import ROOT
+from selfconf.io import write_json
+from selfconf.report import verdicts_ch10
+from selfconf.report.claims import Metrics, evaluate, load_evaluators
+from selfconf.report.summary_ch10 import delta_pct, table_10_1_metrics, window_means
+
+SPECS = {c["id"]: c for c in yaml.safe_load((ROOT / "data/reference/claims.yaml").read_text())["part_III_collision_avoidance"]}
+THESIS = yaml.safe_load((ROOT / "data/reference/thesis_values.yaml").read_text())["table_10_1"]
+
+load_evaluators()
+
+
+def test_delta_is_positive_for_an_improvement():
+    # Table 10.1: experience transfer -8627 vs ex novo -13870 -> +37.8%; RMS 0.143 vs 0.1659 -> +13.8%
+    assert delta_pct(-1.387e4, -8.627e3) == pytest.approx(37.80, abs=0.01)
+    assert delta_pct(0.1659, 0.143) == pytest.approx(13.80, abs=0.01)
+    assert delta_pct(-1.387e4, -5.22e4) == pytest.approx(-276.35, abs=0.01)
+
+
+def _rows(rewards, rms):
+    return [{"reward": r, "rms_dt": d, "collisions": 0} for r, d in zip(rewards, rms)]
+
+
+def test_window_is_one_based_and_inclusive():
+    rows = _rows([1.0, 2.0, 3.0, 4.0], [0.1, 0.2, 0.3, 0.4])
+    assert window_means(rows, (2, 3)) == pytest.approx({"reward": 2.5, "rms_dt": 0.25, "collisions": 0.0})
+    with pytest.raises(ValueError, match="no training episode in window"):
+        window_means(rows, (5, 6))
+
+
+def _metrics(ex, modes):
+    runs = {"ex_novo": [_rows([ex] * 4, [0.2] * 4)] * 2}
+    for mode, (r, d) in modes.items():
+        runs[mode] = [_rows([r] * 4, [d] * 4)] * 2
+    return {"table_10_1": {"source": "case3", "target": "case4", "window": [1, 4], "seeds": [0, 1],
+                           "modes": table_10_1_metrics(runs, (1, 4))}}
+
+
+def _judge(tmp_path, m):
+    write_json(tmp_path / "ch10.json", m)
+    return evaluate(SPECS["C10.1"], Metrics(tmp_path))
+
+
+def test_c10_1_every_way(tmp_path):
+    thesis_like = {"model": (-5e4, 0.4), "experience": (-8e3, 0.15), "both": (-1.6e4, 0.25)}
+    assert _judge(tmp_path, _metrics(-1.4e4, thesis_like)).verdict == "reproduced"
+    half = {"model": (-5e4, 0.4), "experience": (-2e4, 0.25), "both": (-1.6e4, 0.25)}
+    r = _judge(tmp_path, _metrics(-1.4e4, half))
+    assert r.verdict == "partly reproduced" and "failed: experience dR" in r.why
+    opposite = {"model": (-8e3, 0.15), "experience": (-5e4, 0.4), "both": (-8e3, 0.15)}
+    assert _judge(tmp_path, _metrics(-1.4e4, opposite)).verdict == "not reproduced"
+    assert evaluate(SPECS["C10.1"], Metrics(tmp_path / "none")).verdict == "not yet run"
+
+
+def test_table_10_1_shows_thesis_beside_ours():
+    m = _metrics(-1.4e4, {"model": (-5e4, 0.4), "experience": (-8e3, 0.15), "both": (-1.6e4, 0.25)})
+    lines = verdicts_ch10.table_10_1(THESIS, m)
+    assert lines[2].startswith("| ex-novo | -13870 / -1.4e+04")
+    assert "+37.81% / +42.9%" in lines[4]
+    assert "episodes 1-4" in lines[-1]
