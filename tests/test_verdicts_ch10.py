@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import pytest
 import yaml
 
@@ -65,3 +67,17 @@ def test_table_10_1_shows_thesis_beside_ours():
     assert lines[2].startswith("| ex-novo | -13870 / -1.4e+04")
     assert "+37.81% / +42.9%" in lines[4]
     assert "episodes 1-4" in lines[-1]
+
+
+def test_c10_time_reads_the_benchmark(tmp_path):
+    metrics_root = tmp_path / "metrics"
+    metrics_root.mkdir()
+    assert evaluate(SPECS["C10.time"], Metrics(metrics_root)).verdict == "not yet run"
+    res = tmp_path / verdicts_ch10.TIME_RESULTS
+    res.parent.mkdir(parents=True)
+    run = {"buffer_size": 400000, "transferred": 198000}
+    for ratio, verdict in ((2.1, "reproduced"), (1.05, "not reproduced")):
+        res.write_text(json.dumps({"case": "case4", "episodes_per_run": 10, "seeds": [0, 1],
+                                   "ratio_experience_to_ex_novo": ratio, "runs": {"experience": [run]}}))
+        r = evaluate(SPECS["C10.time"], Metrics(metrics_root))
+        assert r.verdict == verdict and f"time ratio {ratio:.2f}" in r.reproduced

@@ -8,8 +8,15 @@ window of Eqs 10.1-10.2) and, for the transfer modes, ``d_reward_pct`` / ``d_rms
 
 from __future__ import annotations
 
-from selfconf.report.claims import ClaimResult, Metrics, checks_result, claim, fmt
+import json
+from pathlib import Path
 
+from selfconf.report.claims import ClaimResult, Metrics, MissingMetrics, checks_result, claim, fmt
+
+#: Where the training-time benchmark writes its results (outside DVC: timings are never hashed).
+TIME_RESULTS = Path("benchmarks/results/transfer_time.json")
+#: C10.time: "about doubles" means a time ratio experience / ex novo in this range.
+DOUBLES = (1.5, 2.5)
 #: The sign of Delta% the thesis reports for each mode (Table 10.1): +1 helps, -1 hurts.
 THESIS_SIGNS = {"model": -1, "experience": +1, "both": -1}
 
@@ -41,6 +48,25 @@ def c10_1(metrics: Metrics, spec: dict) -> ClaimResult:
     if spread:
         why += "; paired 95% intervals over seeds contain 0 (seed spread as large as the effect): " + ", ".join(spread)
     return ClaimResult(res.reproduced, res.verdict, why)
+
+
+@claim("C10.time")
+def c10_time(metrics: Metrics, spec: dict) -> ClaimResult:
+    """From the benchmark (``bench_transfer_time.py``): wall time of a Case 4 training with
+    experience transfer over the same training ex novo, measured in one run."""
+    path = metrics.root.parent / TIME_RESULTS
+    if not path.exists():
+        raise MissingMetrics(str(TIME_RESULTS.with_suffix("")))
+    res = json.loads(path.read_text())
+    ratio = float(res["ratio_experience_to_ex_novo"])
+    lo, hi = DOUBLES
+    shown = (f"time ratio {ratio:.2f} ({res['case']}, {res['episodes_per_run']} episodes x {len(res['seeds'])} seeds, "
+             f"buffer {res['runs']['experience'][0]['buffer_size']} with {res['runs']['experience'][0]['transferred']} transferred)")
+    if lo <= ratio <= hi:
+        return ClaimResult(shown, "reproduced", f"ratio within [{lo}, {hi}]")
+    return ClaimResult(shown, "not reproduced",
+                       f"ratio outside [{lo}, {hi}]: SB3's replay buffer samples uniform indices, so its cost does "
+                       "not grow with the number of stored transitions; only memory does")
 
 
 def table_10_1(thesis: dict, ch10: dict) -> list[str]:
