@@ -351,11 +351,28 @@ class SceneCfg(Strict):
 
 
 class TaskCfg(Strict):
-    """One collision-avoidance case (Sec 9.4): target and obstacle behaviour, initial pose."""
+    """One collision-avoidance case (Secs 9.4, 10.2): target and obstacle behaviour, initial pose.
 
-    target: Literal["fixed", "random"]
-    obstacle: Literal["deterministic", "random"]
+    Chapter 10's cases add a ``conveyor`` target (uniform start on the line, then along the line at
+    ``target_speed``, back and forth between its ends; Case 5) and an obstacle moving at random in
+    an area (``random_plane``: ``obstacle_area`` = (x extent, y extent) centred at
+    (``obstacle_area_x``, 0) at the path height, Case 6) or a volume (``random_3d``: the same area
+    between the heights ``obstacle_height``, Case 7)."""
+
+    target: Literal["fixed", "random", "conveyor"]
+    obstacle: Literal["deterministic", "random", "random_plane", "random_3d"]
     random_init: bool = False  #: q0 uniform over the joint ranges (Sec 9.4, 'Random initial configuration')
+    target_speed: PosFloat = 0.15  #: m/s, conveyor target (Sec 10.2, Case 5)
+    obstacle_area: tuple[PosFloat, PosFloat] = (0.75, 1.3)  #: m, x and y extents (Sec 10.2: 1.3 m x 0.75 m)
+    obstacle_area_x: PosFloat = 0.8  #: m, centre of the area along x (ours: overlaps the line)
+    obstacle_height: tuple[PosFloat, PosFloat] = (1.05, 1.55)  #: m, random_3d height range (ours)
+
+    @model_validator(mode="after")
+    def _heights(self) -> "TaskCfg":
+        lo, hi = self.obstacle_height
+        if not lo < hi:
+            raise ValueError(f"obstacle_height must be (low, high), got {self.obstacle_height}")
+        return self
 
 
 class EnvCfg(Strict):

@@ -20,6 +20,13 @@
   it stops with probability ``p_stop`` for a uniform number of steps in ``stop_steps``, or else
   reverses with probability ``p_reverse``; it bounces at the path ends in both modes);
   ``random_init``: q0 uniform over each joint's range (otherwise q0 = home, q = 0). qdot0 = 0.
+* Chapter 10's cases (Sec 10.2): Case 5, a ``conveyor`` target (uniform start on the line, then
+  ``target_speed`` = 0.15 m/s along it, reflected at its ends; direction drawn at random, ours)
+  with the random 1-D obstacle; Cases 6 and 7, a random target with the obstacle moving in an
+  area (``random_plane``, 1.3 m x 0.75 m over the line at the path height) or a volume
+  (``random_3d``): start uniform in the region with a random direction, then per control step the
+  same stop / turn rates as on the path, a turn being a new uniform direction, reflected at the
+  region's faces (ours).
 * An episode is ``EnvCfg.n_steps`` (360) control steps; the end is a time limit (dm_env
   truncation, discount 1), never a termination.
 
@@ -51,12 +58,15 @@ DISTANCE_CAP = 10.0
 #: The per-step quantities kept in ``last_info`` (the training code logs them).
 INFO_KEYS = ("d_target", "d_obstacle", "collision", "R_T", "R_A", "R_O", "reward")
 
-#: The thesis cases of Sec 9.4 (``params.yaml`` ch9.cases holds the same).
+#: The thesis cases of Sec 9.4 (``params.yaml`` ch9.cases holds the same) and Sec 10.2 (ch10.cases).
 CASES = {
     "case1": TaskCfg(target="fixed", obstacle="deterministic"),
     "case2": TaskCfg(target="fixed", obstacle="random"),
     "case3": TaskCfg(target="random", obstacle="deterministic"),
     "case4": TaskCfg(target="random", obstacle="random"),
+    "case5": TaskCfg(target="conveyor", obstacle="random"),
+    "case6": TaskCfg(target="random", obstacle="random_plane"),
+    "case7": TaskCfg(target="random", obstacle="random_3d"),
 }
 
 
@@ -159,6 +169,20 @@ class CollisionAvoidance(SeededTask):
         if self._stop_lo > self._stop_hi:
             raise ValueError(f"obstacle_motion.stop_steps must be (min, max), got {mot.stop_steps}")
         self._random_obstacle = task.obstacle == "random"
+        self._region_obstacle = task.obstacle in ("random_plane", "random_3d")
+        if self._region_obstacle and mot.p_stop + mot.p_reverse > 1.0:
+            raise ValueError(f"obstacle_motion: p_stop + p_reverse = {mot.p_stop + mot.p_reverse} > 1")
+        ax, ay = task.obstacle_area
+        self._region_lo = np.array([task.obstacle_area_x - 0.5 * ax, -0.5 * ay, scene.path_z])
+        self._region_hi = np.array([task.obstacle_area_x + 0.5 * ax, 0.5 * ay, scene.path_z])
+        if task.obstacle == "random_3d":
+            self._region_lo[2], self._region_hi[2] = task.obstacle_height
+        self._region_dims = 3 if task.obstacle == "random_3d" else 2
+        self._obs_vec = np.zeros(3)
+        self._conveyor = task.target == "conveyor"
+        self._target_step = task.target_speed * env.control_dt
+        self._target_pos = np.zeros(3)
+        self._target_dir = 1.0
         self._obs_pos = np.array([scene.path_x, self._path_lo, scene.path_z])
         self._obs_dir = 1.0
         self._obs_speed = 0.0
@@ -180,6 +204,8 @@ class CollisionAvoidance(SeededTask):
 
     # -- episode --------------------------------------------------------------------------------
     def sample_target(self) -> np.ndarray:
+        """The target at the start of an episode: the line centre (``fixed``) or uniform over the
+        line surface (``random``, and the start of a ``conveyor`` target)."""
         s = self.scene
         if self.cfg.target == "fixed":
             return robot.line_centre(s)
@@ -187,13 +213,27 @@ class CollisionAvoidance(SeededTask):
         y = s.line_width * (self._random.random() - 0.5)
         return np.array([x, y, s.line_height])
 
+    def _random_direction(self) -> np.ndarray:
+        """A uniform unit vector in the obstacle's plane (random_plane) or in space (random_3d)."""
+        if self._region_dims == 2:
+            a = self._random.uniform(0.0, 2.0 * np.pi)
+            return np.array([np.cos(a), np.sin(a), 0.0])
+        v = self._random.standard_normal(3)
+        return v / np.linalg.norm(v)
+
     def initialize_episode(self, physics):
         target = self.sample_target()
+        if self._conveyor:
+            self._target_dir = 1.0 if self._random.random() < 0.5 else -1.0
         if self.cfg.random_init:
             q0 = self._random.uniform(self._q_lo, self._q_hi)
         else:
             q0 = robot.home_qpos()
-        if self._random_obstacle:
+        if self._region_obstacle:
+            self._obs_pos[:] = self._random.uniform(self._region_lo, self._region_hi)
+            self._obs_vec = self._random_direction()
+            y0 = self._obs_pos[1]
+        elif self._random_obstacle:
             y0 = self._random.uniform(self._path_lo, self._path_hi)
             self._obs_dir = 1.0 if self._random.random() < 0.5 else -1.0
         else:
@@ -204,6 +244,7 @@ class CollisionAvoidance(SeededTask):
         d.ctrl[:] = 0.0
         d.act[:] = 0.0
         self._obs_pos[1] = y0
+        self._target_pos[:] = target
         self._obs_speed = 0.0
         self._stop_left = 0
         physics.set_target_position(target)
@@ -223,7 +264,44 @@ class CollisionAvoidance(SeededTask):
                         f"action[{i}] = {v!r} rad/s for joint {robot.JOINT_NAMES[i]} is outside its "
                         f"velocity limit [-{hi:.6g}, {hi:.6g}] rad/s (actions are never clipped)")
 
+    def _advance_target(self) -> None:
+        """Conveyor target: one control step along the line (y), reflected at its ends."""
+        half = 0.5 * self.scene.line_width
+        y = self._target_pos[1] + self._target_dir * self._target_step
+        if y > half:
+            y, self._target_dir = 2.0 * half - y, -1.0
+        elif y < -half:
+            y, self._target_dir = -2.0 * half - y, 1.0
+        self._target_pos[1] = y
+
+    def _advance_region_obstacle(self) -> None:
+        """Obstacle in an area or volume: per control step it stops (p_stop) or turns to a new
+        random direction (p_reverse) as on the path, else moves at ``obstacle_speed``, reflected
+        at the region's faces."""
+        if self._stop_left == 0:
+            u = self._random.random()
+            if u < self._p_stop:
+                self._stop_left = int(self._random.integers(self._stop_lo, self._stop_hi, endpoint=True))
+            elif u < self._p_stop_or_reverse:
+                self._obs_vec = self._random_direction()
+        if self._stop_left > 0:
+            self._stop_left -= 1
+            self._obs_speed = 0.0
+            return
+        p = self._obs_pos + self._obstacle_step * self._obs_vec
+        for i in range(self._region_dims):
+            lo, hi = self._region_lo[i], self._region_hi[i]
+            if p[i] > hi:
+                p[i], self._obs_vec[i] = 2.0 * hi - p[i], -self._obs_vec[i]
+            elif p[i] < lo:
+                p[i], self._obs_vec[i] = 2.0 * lo - p[i], -self._obs_vec[i]
+        self._obs_pos[:] = p
+        self._obs_speed = self.scene.obstacle_speed
+
     def _advance_obstacle(self) -> None:
+        if self._region_obstacle:
+            self._advance_region_obstacle()
+            return
         if self._random_obstacle and self._stop_left == 0:
             u = self._random.random()
             if u < self._p_stop:
@@ -252,6 +330,9 @@ class CollisionAvoidance(SeededTask):
         # kinematics pass that ends Physics.step sees robot and obstacle at the same instant.
         self._advance_obstacle()
         physics.set_obstacle_position(self._obs_pos)
+        if self._conveyor:
+            self._advance_target()
+            physics.set_target_position(self._target_pos)
 
     def after_step(self, physics):
         d_target = float(np.linalg.norm(physics.ee_position() - physics.target_position()))
