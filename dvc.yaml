@@ -429,6 +429,72 @@ stages:
       - ${data_dir}/ch10/train/${ch10.table_10_1.target}_from_${ch10.table_10_1.source}_${item.mode}_s${item.seed}
       - ${data_dir}/ch10/models/${ch10.table_10_1.target}_from_${ch10.table_10_1.source}_${item.mode}_s${item.seed}
 
+  ch10_ex_novo:
+    matrix:
+      run: ${ch10.table_10_2}
+      seed: ${ch10.seeds}
+    cmd: python pipeline/ch10_scalability.py --case ${item.run.case} --mode ex_novo --seed ${item.seed}
+    deps:
+      - pipeline/ch10_scalability.py
+      - selfconf/rl/transfer.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/training.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/robots/comau_smart3.py
+    params:
+      - ch9.episodes
+      - ch9.resume_every
+      - ch9.reward
+      - ch9.scene
+      - ch9.env
+      - ch9.naf
+      - ch9.eval.checkpoint_every
+      - ch10.cases.${item.run.case}
+    outs:
+      - ${data_dir}/ch10/train/${item.run.case}_ex_novo_s${item.seed}
+      - ${data_dir}/ch10/models/${item.run.case}_ex_novo_s${item.seed}
+
+  ch10_scalability:
+    matrix:
+      run: ${ch10.table_10_2}
+      mode: ${ch10.table_10_2_modes}
+      seed: ${ch10.seeds}
+    cmd: python pipeline/ch10_scalability.py --case ${item.run.case} --mode ${item.mode} --seed ${item.seed}
+    deps:
+      - pipeline/ch10_scalability.py
+      - ${data_dir}/ch9/train/${item.run.source}_s${item.seed}
+      - ${data_dir}/ch9/models/${item.run.source}_s${item.seed}
+      - selfconf/rl/transfer.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/training.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/robots/comau_smart3.py
+    params:
+      - ch9.episodes
+      - ch9.resume_every
+      - ch9.reward
+      - ch9.scene
+      - ch9.env
+      - ch9.naf
+      - ch9.eval.checkpoint_every
+      - ch10.cases.${item.run.case}
+      - ch9.cases.${item.run.source}
+      - ch10.learning_starts_after_transfer
+      - ch10.experience_buffer_size
+    outs:
+      - ${data_dir}/ch10/train/${item.run.case}_from_${item.run.source}_${item.mode}_s${item.seed}
+      - ${data_dir}/ch10/models/${item.run.case}_from_${item.run.source}_${item.mode}_s${item.seed}
+
   ch10_summary:
     cmd: python pipeline/ch10_summary.py
     deps:
@@ -453,6 +519,12 @@ stages:
       - ${figures_dir}/fig_10_3.png:
           cache: false
       - ${figures_dir}/fig_10_4.png:
+          cache: false
+      - ${figures_dir}/fig_10_5.png:
+          cache: false
+      - ${figures_dir}/fig_10_6.png:
+          cache: false
+      - ${figures_dir}/fig_10_7.png:
           cache: false
 
   report:

@@ -174,6 +174,15 @@ ch10:                      # Chapter 10: transfer learning; training settings ar
   learning_starts_after_transfer: 0    # ours: no uniform warm-up once something is transferred
   experience_buffer_size: 400000       # source 198,000 + own 198,000 transitions
   table_10_1: {source: case3, target: case4, modes: [model, experience, both]}
+  cases:                   # Sec 10.2, Figure 10.1 (motions: see selfconf/envs/collision_avoidance.py)
+    case5: {target: conveyor, obstacle: random, target_speed: 0.15}
+    case6: {target: random, obstacle: random_plane, obstacle_area: [0.75, 1.3], obstacle_area_x: 0.8}
+    case7: {target: random, obstacle: random_3d, obstacle_area: [0.75, 1.3], obstacle_area_x: 0.8, obstacle_height: [1.05, 1.55]}
+  table_10_2:              # new case <- source case of Chapter 9 (Sec 10.2)
+    - {case: case5, source: case3}
+    - {case: case6, source: case2}
+    - {case: case7, source: case2}
+  table_10_2_modes: [model, experience]
 
 report:
   reference: data/reference/thesis_values.yaml

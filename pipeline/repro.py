@@ -22,7 +22,8 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 #: Matrix stages whose members are independent of each other, in dependency order.
-PARALLEL_GROUPS = ("ch6_train", "ch6_eval", "ch9_train", "ch9_eval", "ch10_transfer")
+PARALLEL_GROUPS = ("ch6_train", "ch6_eval", "ch9_train", "ch9_eval", "ch10_transfer", "ch10_ex_novo",
+                   "ch10_scalability")
 LOG_DIR = Path("data/logs")
 COMMIT_TRIES = 12
 

@@ -459,6 +459,14 @@ class TransferCfg(Strict):
     modes: tuple[Literal["model", "experience", "both"], ...] = ("model", "experience", "both")
 
 
+class ScalabilityRunCfg(Strict):
+    """One row of Table 10.2: new case ``case`` (of ``ch10.cases``), transferred from ``source``
+    (of ``ch9.cases``)."""
+
+    case: str
+    source: str
+
+
 class Ch10Cfg(Strict):
     """Chapter 10: the Chapter 9 training (``ch9``: episodes, env, reward, NAF) started from a
     source run's model, experience or both. Ex-novo runs are Chapter 9's own."""
@@ -472,11 +480,23 @@ class Ch10Cfg(Strict):
     #: Replay capacity with experience transfer: the source's 198,000 transitions plus the new 198,000.
     experience_buffer_size: PosInt = 400_000
     table_10_1: TransferCfg = TransferCfg(source="case3", target="case4")
+    #: The scenarios of Sec 10.2 (Figure 10.1), trained like Chapter 9's cases.
+    cases: dict[str, TaskCfg] = {
+        "case5": TaskCfg(target="conveyor", obstacle="random"),
+        "case6": TaskCfg(target="random", obstacle="random_plane"),
+        "case7": TaskCfg(target="random", obstacle="random_3d"),
+    }
+    #: Table 10.2: each new case with the Chapter 9 case it is transferred from.
+    table_10_2: tuple[ScalabilityRunCfg, ...] = ()
+    table_10_2_modes: tuple[Literal["model", "experience", "both"], ...] = ("model", "experience")
 
     @model_validator(mode="after")
     def _check(self) -> "Ch10Cfg":
         if not self.window[0] <= self.window[1]:
             raise ValueError(f"window must be (first, last) episode, got {self.window}")
+        for run in self.table_10_2:
+            if run.case not in self.cases:
+                raise ValueError(f"table_10_2 names case {run.case!r}, not one of ch10.cases {sorted(self.cases)}")
         return self
 
 
@@ -636,6 +656,12 @@ class Params(Strict):
         for case in (t.source, t.target):
             if case not in self.ch9.cases:
                 raise ValueError(f"ch10.table_10_1 names case {case!r}, not one of ch9.cases {sorted(self.ch9.cases)}")
+        for run in self.ch10.table_10_2:
+            if run.source not in self.ch9.cases:
+                raise ValueError(f"ch10.table_10_2: source {run.source!r} of {run.case} is not one of ch9.cases")
+        clash = sorted(set(self.ch10.cases) & set(self.ch9.cases))
+        if clash:
+            raise ValueError(f"ch10.cases {clash} are already ch9.cases")
         missing = [s for s in self.ch10.seeds if s not in self.ch9.seeds]
         if missing:
             raise ValueError(f"ch10.seeds {missing} have no Chapter 9 source or ex-novo run (ch9.seeds {list(self.ch9.seeds)})")

@@ -123,10 +123,12 @@ def test_smoke_report_judges_chapter_6(smoke_repo):
 
 def test_smoke_report_judges_chapter_10(smoke_repo):
     text = (smoke_repo / "thesis_tables.md").read_text()
-    line = next(l for l in text.splitlines() if l.startswith("| C10.1 |"))
-    assert "not yet run" not in line, line
+    for claim in ("C10.1", "C10.2"):
+        line = next(l for l in text.splitlines() if l.startswith(f"| {claim} |"))
+        assert "not yet run" not in line, line
     assert "### Table 10.1" in text and "| experience |" in text
-    for number in ("10_2", "10_3", "10_4"):
+    assert "### Table 10.2" in text and "| case7 (from case2) |" in text
+    for number in ("10_2", "10_3", "10_4", "10_5", "10_6", "10_7"):
         assert (smoke_repo / "figures" / f"fig_{number}.png").stat().st_size > 1000, number
     from selfconf.cli import inspect
 

@@ -81,3 +81,34 @@ def test_c10_time_reads_the_benchmark(tmp_path):
                                    "ratio_experience_to_ex_novo": ratio, "runs": {"experience": [run]}}))
         r = evaluate(SPECS["C10.time"], Metrics(metrics_root))
         assert r.verdict == verdict and f"time ratio {ratio:.2f}" in r.reproduced
+
+
+def _t2(cases):
+    out = {}
+    for case, rewards in cases.items():
+        runs = {mode: [_rows([r] * 4, [0.2] * 4)] * 2 for mode, r in rewards.items()}
+        out[case] = {"source": "case2", "modes": table_10_1_metrics(runs, (1, 4))}
+    return out
+
+
+def _judge2(tmp_path, cases, not_run=()):
+    m = {"table_10_2": {"window": [1, 4], "seeds": [0, 1], "cases": _t2(cases), "not_run": list(not_run)}}
+    write_json(tmp_path / "ch10.json", m)
+    return evaluate(SPECS["C10.2"], Metrics(tmp_path)), m
+
+
+def test_c10_2_orderings(tmp_path):
+    thesis = {"case5": {"ex_novo": -1.2e4, "model": -2.8e4, "experience": -8.8e3},
+              "case6": {"ex_novo": -2.5e4, "model": -1.6e4, "experience": -9e3},
+              "case7": {"ex_novo": -3.9e4, "model": -5e4, "experience": -1.2e4}}
+    r, m = _judge2(tmp_path, thesis)
+    assert r.verdict == "reproduced", r.why
+    lines = verdicts_ch10.table_10_2(yaml.safe_load((ROOT / "data/reference/thesis_values.yaml").read_text())["table_10_2"], m)
+    assert lines[2].startswith("| case5 (from case2) | -12400 / -1.2e+04")
+    swapped = dict(thesis, case6={"ex_novo": -1.6e4, "model": -2.5e4, "experience": -9e3})
+    r, _ = _judge2(tmp_path, swapped)
+    assert r.verdict == "partly reproduced" and "failed: case6 model > ex_novo" in r.why
+    r, _ = _judge2(tmp_path, {"case5": thesis["case5"]}, not_run=["case6", "case7"])
+    assert r.verdict == "partly reproduced" and "not yet run: case6, case7" in r.why
+    r, _ = _judge2(tmp_path, {}, not_run=["case5", "case6", "case7"])
+    assert r.verdict == "not yet run"

@@ -9,6 +9,9 @@ import numpy as np
 from selfconf.io import save_figure
 from selfconf.report.plotting import MEAS_COLOR, REF_COLOR, subplots
 
+#: Thesis figure of each Table 10.2 case.
+CASE_FIGURES = {"case5": "10.5", "case6": "10.6", "case7": "10.7"}
+MODE_COLORS = {"ex_novo": REF_COLOR, "model": "tab:green", "experience": MEAS_COLOR, "both": "tab:purple"}
 #: Thesis figure of each transfer mode.
 MODE_FIGURES = {"model": "10.2", "experience": "10.3", "both": "10.4"}
 LABELS = {"ex_novo": "ex novo", "model": "model transfer", "experience": "experience transfer",
@@ -38,5 +41,31 @@ def fig_transfer(runs: dict, mode: str, window: tuple[int, int], path, title: st
     axes[0].legend(loc="lower right")
     axes[-1].set_xlabel("episode (shaded: the window of Eqs 10.1-10.2)")
     axes[0].set_title(title)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def fig_scalability(runs: dict | None, window: tuple[int, int], path, title: str):
+    """Figures 10.5-10.7: reward per training episode of each mode (10-episode moving average,
+    mean over seeds; thin lines: the seeds)."""
+    fig, ax = subplots(1, 1, width=6.5, height=3.6)
+    if runs is None:
+        ax.text(0.5, 0.5, "not yet run", ha="center", va="center", transform=ax.transAxes)
+        ax.set_axis_off()
+    else:
+        for name, seed_rows in runs.items():
+            Y = np.array([[r["reward"] for r in rows] for rows in seed_rows], float)
+            color = MODE_COLORS.get(name, "0.3")
+            for y in Y:
+                s = _smooth(y)
+                ax.plot(np.arange(1, s.size + 1) + (y.size - s.size), s, color=color, lw=0.5, alpha=0.35)
+            m = _smooth(Y.mean(axis=0))
+            ax.plot(np.arange(1, m.size + 1) + (Y.shape[1] - m.size), m, color=color, lw=1.3,
+                    label=f"{LABELS[name]} ({len(Y)} seeds)")
+        ax.axvspan(*window, color="0.92", lw=0)
+        ax.set_xlabel("episode (shaded: the window of Eq 10.1)")
+        ax.set_ylabel("reward")
+        ax.legend(loc="lower right")
+    ax.set_title(title)
     fig.tight_layout()
     save_figure(fig, path)

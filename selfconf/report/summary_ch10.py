@@ -1,5 +1,6 @@
 """Chapter 10 results: Table 10.1 from the training logs of the transfer runs and of Chapter 9's
-ex-novo runs of the same target case and seeds.
+ex-novo runs of the same target case and seeds; Table 10.2 from the new cases' ex-novo and
+transfer runs.
 
 Definitions (Sec 10.1): R and RMS(d_t) are the means over training episodes ``window`` (250-550)
 of the episode reward and of each episode's RMS(d_t), per seed. Eqs (10.1)-(10.2):
@@ -64,9 +65,29 @@ def table_10_1_metrics(runs: dict[str, list[list[dict]]], window: tuple[int, int
     return out
 
 
-def summary(p: Params) -> tuple[dict, dict]:
+def load_table_10_2(p: Params) -> dict[str, dict[str, list[list[dict]]]]:
+    """Training rows per new case and mode (``ex_novo`` included), in seed order; a case whose runs
+    are not all there yet is left out (its rows of Table 10.2 read 'not yet run')."""
+    out = {}
+    for run in p.ch10.table_10_2:
+        modes = {"ex_novo": None, **dict.fromkeys(p.ch10.table_10_2_modes)}
+        paths = {mode: [run_paths(p.data_dir, run.case, run.source, mode, s).train / EPISODES for s in p.ch10.seeds]
+                 for mode in modes}
+        if all(f.exists() for fs in paths.values() for f in fs):
+            out[run.case] = {mode: [read_json(f)["episodes"] for f in fs] for mode, fs in paths.items()}
+    return out
+
+
+def summary(p: Params) -> tuple[dict, dict, dict]:
+    """(metrics for ``ch10.json``, Table 10.1's runs, Table 10.2's runs by case)."""
     runs = load_table_10_1(p)
     t = p.ch10.table_10_1
+    t2 = load_table_10_2(p)
+    sources = {r.case: r.source for r in p.ch10.table_10_2}
     metrics = {"table_10_1": {"source": t.source, "target": t.target, "window": list(p.ch10.window),
-                              "seeds": list(p.ch10.seeds), "modes": table_10_1_metrics(runs, p.ch10.window)}}
-    return metrics, runs
+                              "seeds": list(p.ch10.seeds), "modes": table_10_1_metrics(runs, p.ch10.window)},
+               "table_10_2": {"window": list(p.ch10.window), "seeds": list(p.ch10.seeds),
+                              "cases": {case: {"source": sources[case], "modes": table_10_1_metrics(r, p.ch10.window)}
+                                        for case, r in t2.items()},
+                              "not_run": [c for c in sources if c not in t2]}}
+    return metrics, runs, t2

@@ -194,6 +194,7 @@ TABLE_SECTIONS: list[TableSection] = [
     ("table_9_1", "ch9", lambda m: m, verdicts_ch9.table_9_1),
     ("table_9_2", "ch9", lambda m: m, verdicts_ch9.table_9_2),
     ("table_10_1", "ch10", lambda m: m, verdicts_ch10.table_10_1),
+    ("table_10_2", "ch10", lambda m: m, verdicts_ch10.table_10_2),
 ]
 
 

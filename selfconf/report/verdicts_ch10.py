@@ -69,6 +69,59 @@ def c10_time(metrics: Metrics, spec: dict) -> ClaimResult:
                        "not grow with the number of stored transitions; only memory does")
 
 
+#: C10.2: the thesis' ordering of the converged rewards per case, best first (Table 10.2).
+THESIS_ORDER = {"case5": ("experience", "ex_novo", "model"), "case6": ("experience", "model", "ex_novo"),
+                "case7": ("experience", "ex_novo", "model")}
+
+
+@claim("C10.2")
+def c10_2(metrics: Metrics, spec: dict) -> ClaimResult:
+    """Per new case, each consecutive pair of the thesis' ordering of R (window means over seeds)."""
+    t2 = metrics.get("ch10")["table_10_2"]
+    if not t2["cases"]:
+        return ClaimResult("-", "not yet run", f"no Table 10.2 case has all its runs yet ({', '.join(t2['not_run'])})")
+    checks, shown = [], []
+    for case, order in THESIS_ORDER.items():
+        got = t2["cases"].get(case)
+        if got is None:
+            continue
+        R = {m: got["modes"][m]["reward"]["mean"] for m in order if m in got["modes"]}
+        for a, b in zip(order, order[1:]):
+            if a in R and b in R:
+                checks.append((f"{case} {a} > {b}", R[a] > R[b]))
+        shown.append(f"{case}: " + ", ".join(f"{m} {fmt(R[m])}" for m in order if m in R))
+    res = checks_result(checks, "; ".join(shown))
+    why = res.why + (f"; not yet run: {', '.join(t2['not_run'])}" if t2["not_run"] else "")
+    verdict = res.verdict if not t2["not_run"] or res.verdict != "reproduced" else "partly reproduced"
+    return ClaimResult(res.reproduced, verdict, why)
+
+
+def table_10_2(thesis: dict, ch10: dict) -> list[str]:
+    """Table 10.2: R per new case and mode (window means, mean [95% CI] over seeds) and Delta R%."""
+    from selfconf.report.thesis_tables import compare, table
+
+    t2 = ch10["table_10_2"]
+    rows = []
+    for case in thesis["reward"]:
+        got = t2["cases"].get(case)
+        if got is None:
+            rows.append([case, "not yet run", "", "", "", ""])
+            continue
+        m = got["modes"]
+        cells = [f"{case} (from {got['source']})"]
+        for mode in ("ex_novo", "model", "experience"):
+            r = m[mode]["reward"]
+            cells.append(f"{compare(thesis['reward'][case][mode], r['mean'])} [{fmt(r['ci95'][0])}, {fmt(r['ci95'][1])}]")
+        for mode in ("model", "experience"):
+            d = m[mode]["d_reward_pct"]
+            cells.append(f"{thesis['d_reward_pct'][case][mode]:+.2f}% / {d['of_means']:+.1f}% [{d['ci95'][0]:+.1f}, {d['ci95'][1]:+.1f}]")
+        rows.append(cells)
+    header = ["scenario", "ex novo R [95% CI]", "model R [95% CI]", "experience R [95% CI]",
+              "model dR% thesis / ours [paired CI]", "experience dR% thesis / ours [paired CI]"]
+    w = t2["window"]
+    return table(header, rows) + ["", f"Seeds {t2['seeds']}; means over training episodes {w[0]}-{w[1]}."]
+
+
 def table_10_1(thesis: dict, ch10: dict) -> list[str]:
     """Table 10.1: R and RMS(d_t) (window means, mean [95% CI] over seeds), Delta% (10.1)-(10.2)."""
     from selfconf.report.thesis_tables import compare, table

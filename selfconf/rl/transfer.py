@@ -137,50 +137,68 @@ def make_transfer_agent(make_agent, mode: str, weights_path=None, buffer_path=No
 CHAPTER = "ch10"
 
 
-def run_paths(data_dir, target: str, source: str, mode: str, seed: int):
-    """Where a transfer run lives: ``<data_dir>/ch10/<kind>/<target>_from_<source>_<mode>_s<seed>``."""
+def run_paths(data_dir, target: str, source: str | None, mode: str, seed: int):
+    """Where a Chapter 10 run lives: ``<data_dir>/ch10/<kind>/<target>_from_<source>_<mode>_s<seed>``,
+    or ``<target>_ex_novo_s<seed>`` for a new case trained from scratch."""
     from selfconf.rl.training import RunPaths
 
     _check_mode(mode)
-    return RunPaths(Path(data_dir), f"{target}_from_{source}_{mode}", int(seed), chapter=CHAPTER)
+    name = f"{target}_ex_novo" if mode == "ex_novo" else f"{target}_from_{source}_{mode}"
+    return RunPaths(Path(data_dir), name, int(seed), chapter=CHAPTER)
 
 
 def transfer_config(p, mode: str):
-    """The Chapter 9 configuration a ``mode`` run trains with: ``ch9`` with room in the replay buffer
-    for the source's transitions when experience is transferred."""
-    cfg = p.ch9
+    """The Chapter 9 configuration a Chapter 10 run trains with: ``ch9`` with ``ch10.cases``
+    added, and room in the replay buffer for the source's transitions when experience is
+    transferred."""
+    cfg = p.ch9.model_copy(update={"cases": {**p.ch9.cases, **p.ch10.cases}})
     if uses_experience(mode):
         cfg = cfg.model_copy(update={"naf": cfg.naf.model_copy(update={"buffer_size": p.ch10.experience_buffer_size})})
     return cfg
 
 
-def train_transfer(p, target: str, source: str, mode: str, seed: int, *, progress: bool = True,
+def source_of(p, target: str) -> str:
+    """The Chapter 9 case a Table 10.2 case is transferred from (``ch10.table_10_2``)."""
+    for run in p.ch10.table_10_2:
+        if run.case == target:
+            return run.source
+    raise KeyError(f"{target!r} is not a case of ch10.table_10_2 ({[r.case for r in p.ch10.table_10_2]})")
+
+
+def train_transfer(p, target: str, source: str | None, mode: str, seed: int, *, progress: bool = True,
                    stop_after: int | None = None, with_timings: bool = True) -> list[dict]:
-    """Train Chapter 9's ``target`` case with ``seed``, starting from source run ``source``_s``seed``
-    by ``mode`` (Sec 10.1); artifacts as a Chapter 9 training, under ``<data_dir>/ch10/``."""
+    """Train case ``target`` (of ``ch9.cases`` or ``ch10.cases``) with ``seed`` and Chapter 9's
+    settings, starting from source run ``<source>_s<seed>`` of Chapter 9 by ``mode`` (Sec 10.1),
+    or from scratch (``ex_novo``, the new cases of Sec 10.2 only: Chapter 9's own are its
+    trainings). Artifacts as a Chapter 9 training, under ``<data_dir>/ch10/``."""
     import hashlib
 
     from selfconf.rl.training import RunPaths, ReachingStats, config_key, make_agent, make_gym, train_naf
 
     _check_mode(mode)
-    if mode == "ex_novo":
-        raise ValueError("ex-novo runs are Chapter 9's own trainings (data/ch9); nothing to transfer")
-    for case in (target, source):
-        if case not in p.ch9.cases:
-            raise KeyError(f"unknown case {case!r}; params.yaml ch9.cases has {sorted(p.ch9.cases)}")
     cfg = transfer_config(p, mode)
-    src = RunPaths(Path(p.data_dir), source, seed)
+    if target not in cfg.cases:
+        raise KeyError(f"unknown case {target!r}; params.yaml has ch9.cases {sorted(p.ch9.cases)} and ch10.cases {sorted(p.ch10.cases)}")
+    if mode == "ex_novo":
+        if target in p.ch9.cases:
+            raise ValueError(f"ex-novo {target} is Chapter 9's own training (data/ch9); nothing to train here")
+        source = None
+    elif source not in p.ch9.cases:
+        raise KeyError(f"source {source!r} is not one of ch9.cases {sorted(p.ch9.cases)}")
     out = run_paths(p.data_dir, target, source, mode, seed)
     ls = p.ch10.learning_starts_after_transfer
-    factory, info = make_transfer_agent(lambda vec: make_agent(cfg, vec, seed), mode, src.train / "weights.npz",
-                                        src.models / "replay_buffer.pkl", learning_starts=ls)
+    if source is None:
+        factory, info = make_transfer_agent(lambda vec: make_agent(cfg, vec, seed), mode)
+    else:
+        src = RunPaths(Path(p.data_dir), source, seed)
+        factory, info = make_transfer_agent(lambda vec: make_agent(cfg, vec, seed), mode, src.train / "weights.npz",
+                                            src.models / "replay_buffer.pkl", learning_starts=ls)
     extra = f"{config_key(cfg, target, seed)}|{source}|{mode}|{ls}"
     key = hashlib.sha256(extra.encode()).hexdigest()[:16]
-    rows = train_naf(
+    return train_naf(
         make_gym(cfg, cfg.cases[target], seed), factory, key, seed=seed, episodes=cfg.episodes,
         n_steps=cfg.env.n_steps, out_dir=out.train, model_dir=out.models, work_dir=out.work,
         meta={"case": target, "seed": seed, "source": source, "mode": mode}, stats=ReachingStats(),
         checkpoint_every=cfg.eval.checkpoint_every, resume_every=cfg.resume_every, progress=progress,
         stop_after=stop_after, timings_path=out.timings if with_timings else None,
-        desc=f"{target} from {source} ({mode}) seed {seed}")
-    return rows
+        desc=f"{target} {'ex novo' if source is None else f'from {source} ({mode})'} seed {seed}")

@@ -1,0 +1,33 @@
+"""DVC stage: one Table 10.2 training (Sec 10.2): a new case ex novo or transferred from its source.
+
+    python pipeline/ch10_scalability.py --case case5 --mode experience --seed 0 [--params params.yaml]
+
+``--mode ex_novo`` trains the case from scratch; ``model`` / ``experience`` start from run
+``<source>_s<seed>`` of Chapter 9, ``source`` being the case's entry of ``ch10.table_10_2``.
+Writes ``<data_dir>/ch10/train/<run>/`` and ``models/<run>/`` as a Chapter 9 training.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from selfconf.config import load_params
+from selfconf.rl.transfer import source_of, train_transfer
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--params", default="params.yaml")
+    ap.add_argument("--case", required=True)
+    ap.add_argument("--mode", required=True)
+    ap.add_argument("--seed", type=int, required=True)
+    args = ap.parse_args(argv)
+    p = load_params(args.params)
+    source = source_of(p, args.case)
+    if args.mode != "ex_novo" and args.mode not in p.ch10.table_10_2_modes:
+        raise SystemExit(f"--mode {args.mode!r} is not ex_novo or one of ch10.table_10_2_modes {list(p.ch10.table_10_2_modes)}")
+    train_transfer(p, args.case, source, args.mode, args.seed)
+
+
+if __name__ == "__main__":
+    main()
