@@ -177,3 +177,18 @@
   thesis: "V-Rep screenshots."
   choice: "Offscreen EGL renders of the first test simulation of the Case 4 seed-0 policy at 0, 3, ..., 15 s; where EGL is unavailable the figure says so."
   params: []
+- id: D10.1
+  topic: Transfer learning setup (Sec 10.1)
+  thesis: "Model transfer loads the learned Q parameters (Algorithm 2, line 1); experience transfer initialises the replay buffer with the previous training's quadruplets (line 3); one training per variant."
+  choice: "Model: online and target networks and the input normaliser from the source's weights.npz. Experience: the source's whole buffer (198,000 transitions) copied, oldest first, into a buffer of 400,000 so nothing is overwritten. Source run <case>_s<seed> feeds target seed <seed>; ex novo for Table 10.1 is Chapter 9's Case 4 training of the same seed. Three seeds; Eqs (10.1)-(10.2) of the seed means, plus the per-seed paired values with a bootstrap interval."
+  params: [ch10.table_10_1, ch10.experience_buffer_size, ch10.seeds]
+- id: D10.2
+  topic: Warm-up after a transfer
+  thesis: "Algorithm 2 has no warm-up."
+  choice: "Chapter 9's 1000 uniform-random warm-up steps are dropped once anything is transferred (learning_starts = 0): the transferred model acts, and the transferred buffer is sampled, from the first step. SB3's learn() would otherwise restart the warm-up."
+  params: [ch10.learning_starts_after_transfer]
+- id: D10.3
+  topic: Scenarios of Sec 10.2 (Figure 10.1)
+  thesis: "Case 5: target moving at 0.15 m/s on a linear path, obstacle moving randomly on its line; Case 6: random fixed target, obstacle moving randomly in a 1.3 m x 0.75 m area overlapping the production line; Case 7: the obstacle moving in 3-D."
+  choice: "Case 5: the target starts uniform on the line and moves along it (y) at 0.15 m/s, reflected at its ends, direction random. Cases 6-7: the obstacle's area is 0.75 m (x) x 1.3 m (y), centred at x = 0.8 m over the line at the path height (Case 7: heights 1.05-1.55 m); it starts uniform in the region with a random direction and, per control step, stops or turns to a new uniform direction at the path's rates, reflected at the region's faces; speed 0.2 m/s."
+  params: [ch10.cases]
