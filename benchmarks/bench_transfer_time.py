@@ -4,7 +4,9 @@ The thesis (Sec 10.1): "Training time doubles due to the increased size of the R
 Here the same Case 4 training runs for ``--episodes`` episodes per seed, ex novo (empty buffer of
 ``ch9.naf.buffer_size``) and with experience transfer (the buffer of ``ch10.experience_buffer_size``
 prefilled with a source run's transitions), alternating the two so that machine load hits both
-alike; the ratio of their wall times is the claim's quantity. The source is the Chapter 9 run
+alike; both do one gradient step per environment step from the first one (no uniform warm-up, which
+would leave a short ex-novo run without updates), so the ratio of their wall times isolates what
+the larger, prefilled buffer costs: the claim's quantity. The source is the Chapter 9 run
 ``<source>_s<seed>`` when it exists under ``data/ch9/models``, else a buffer filled here with
 ``--fill`` random transitions of the source case (what matters for the cost is its size).
 
@@ -53,18 +55,22 @@ def run(p, mode: str, seed: int, episodes: int, fill: int) -> dict:
     model = make_agent(cfg, env, seed)
     source = ROOT / p.data_dir / "ch9" / "models" / f"{p.ch10.table_10_1.source}_s{seed}" / "replay_buffer.pkl"
     transferred = 0
+    t_load = time.perf_counter()
     if mode == "experience":
         if source.exists():
             transferred = T.transfer_experience(model, source)
         else:
             _random_fill(model, fill, seed)
             transferred = fill
-        model.learning_starts = p.ch10.learning_starts_after_transfer
+    # both learn from the first step (the ex-novo warm-up would otherwise skip updates in a short
+    # run): what differs is the buffer, empty of ch9's capacity vs prefilled in the larger one
+    load_seconds = time.perf_counter() - t_load
+    model.learning_starts = 0
     steps = episodes * cfg.env.n_steps
     t0 = time.perf_counter()
     model.learn(steps, log_interval=None)
     seconds = time.perf_counter() - t0
-    return {"seconds": seconds, "steps": steps, "buffer_size": model.replay_buffer.buffer_size,
+    return {"seconds": seconds, "transfer_seconds": load_seconds, "steps": steps, "buffer_size": model.replay_buffer.buffer_size,
             "transferred": transferred, "source": str(source.relative_to(ROOT)) if source.exists() else "random fill"}
 
 
@@ -86,7 +92,8 @@ def main(argv=None) -> None:
             r = run(p, mode, seed, args.episodes, args.fill)
             rows[mode].append(r)
             print(f"seed {seed} {mode:10s}: {r['steps']} steps in {r['seconds']:.1f} s "
-                  f"({r['steps'] / r['seconds']:.0f} steps/s; buffer {r['buffer_size']}, {r['transferred']} transferred)")
+                  f"({r['steps'] / r['seconds']:.0f} steps/s; buffer {r['buffer_size']}, {r['transferred']} transferred "
+                  f"in {r['transfer_seconds']:.2f} s, not counted)")
     secs = {m: float(np.sum([r["seconds"] for r in v])) for m, v in rows.items()}
     ratio = secs["experience"] / secs["ex_novo"]
     print(f"time ratio experience / ex novo: {ratio:.3f}")
