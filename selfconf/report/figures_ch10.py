@@ -24,18 +24,23 @@ def _smooth(y: np.ndarray, w: int = 10) -> np.ndarray:
     return np.convolve(y, np.ones(w) / w, mode="valid")
 
 
+def _seed_lines(ax, seed_rows: list[list[dict]], key: str, color, label: str) -> None:
+    """One thin smoothed line per seed and their smoothed mean, of the rows' ``key``."""
+    Y = np.array([[r[key] for r in rows] for rows in seed_rows], float)
+    for y in Y:
+        s = _smooth(y)
+        ax.plot(np.arange(1, s.size + 1) + (y.size - s.size), s, color=color, lw=0.5, alpha=0.35)
+    m = _smooth(Y.mean(axis=0))
+    ax.plot(np.arange(1, m.size + 1) + (Y.shape[1] - m.size), m, color=color, lw=1.3,
+            label=f"{label} ({len(Y)} seeds)")
+
+
 def fig_transfer(runs: dict, mode: str, window: tuple[int, int], path, title: str):
     fig, axes = subplots(3, 1, width=6.5, height=6.0, sharex=True)
     for key, ax, label in (("reward", axes[0], "reward"), ("rms_dt", axes[1], "RMS(d_t) (m)"),
                            ("collisions", axes[2], "collision steps")):
         for name, color in (("ex_novo", REF_COLOR), (mode, MEAS_COLOR)):
-            Y = np.array([[r[key] for r in rows] for rows in runs[name]], float)
-            for y in Y:
-                s = _smooth(y)
-                ax.plot(np.arange(1, s.size + 1) + (y.size - s.size), s, color=color, lw=0.5, alpha=0.35)
-            m = _smooth(Y.mean(axis=0))
-            ax.plot(np.arange(1, m.size + 1) + (Y.shape[1] - m.size), m, color=color, lw=1.3,
-                    label=f"{LABELS[name]} ({len(Y)} seeds)")
+            _seed_lines(ax, runs[name], key, color, LABELS[name])
         ax.axvspan(*window, color="0.92", lw=0)
         ax.set_ylabel(label)
     axes[0].legend(loc="lower right")
@@ -54,14 +59,7 @@ def fig_scalability(runs: dict | None, window: tuple[int, int], path, title: str
         ax.set_axis_off()
     else:
         for name, seed_rows in runs.items():
-            Y = np.array([[r["reward"] for r in rows] for rows in seed_rows], float)
-            color = MODE_COLORS.get(name, "0.3")
-            for y in Y:
-                s = _smooth(y)
-                ax.plot(np.arange(1, s.size + 1) + (y.size - s.size), s, color=color, lw=0.5, alpha=0.35)
-            m = _smooth(Y.mean(axis=0))
-            ax.plot(np.arange(1, m.size + 1) + (Y.shape[1] - m.size), m, color=color, lw=1.3,
-                    label=f"{LABELS[name]} ({len(Y)} seeds)")
+            _seed_lines(ax, seed_rows, "reward", MODE_COLORS.get(name, "0.3"), LABELS[name])
         ax.axvspan(*window, color="0.92", lw=0)
         ax.set_xlabel("episode (shaded: the window of Eq 10.1)")
         ax.set_ylabel("reward")
