@@ -432,7 +432,7 @@ stages:
   ch10_ex_novo:
     matrix:
       run: ${ch10.table_10_2}
-      seed: ${ch10.seeds}
+      seed: ${ch10.table_10_2_seeds}
     cmd: python pipeline/ch10_scalability.py --case ${item.run.case} --mode ex_novo --seed ${item.seed}
     deps:
       - pipeline/ch10_scalability.py
@@ -463,7 +463,7 @@ stages:
     matrix:
       run: ${ch10.table_10_2}
       mode: ${ch10.table_10_2_modes}
-      seed: ${ch10.seeds}
+      seed: ${ch10.table_10_2_seeds}
     cmd: python pipeline/ch10_scalability.py --case ${item.run.case} --mode ${item.mode} --seed ${item.seed}
     deps:
       - pipeline/ch10_scalability.py

@@ -183,6 +183,7 @@ ch10:                      # Chapter 10: transfer learning; training settings ar
     - {case: case6, source: case2}
     - {case: case7, source: case2}
   table_10_2_modes: [model, experience]
+  table_10_2_seeds: [0, 1]  # ours: Table 10.2's runs (9 trainings per seed; the thesis shows one run)
 
 report:
   reference: data/reference/thesis_values.yaml

@@ -489,9 +489,15 @@ class Ch10Cfg(Strict):
     #: Table 10.2: each new case with the Chapter 9 case it is transferred from.
     table_10_2: tuple[ScalabilityRunCfg, ...] = ()
     table_10_2_modes: tuple[Literal["model", "experience", "both"], ...] = ("model", "experience")
+    #: Seeds of Table 10.2's runs (ours: the thesis reports one run per case; each seed here costs
+    #: 9 trainings of 550 episodes, so this may be a subset of ``seeds``).
+    table_10_2_seeds: tuple[Annotated[int, Field(ge=0)], ...] = (0, 1)
 
     @model_validator(mode="after")
     def _check(self) -> "Ch10Cfg":
+        extra = [s for s in self.table_10_2_seeds if s not in self.seeds]
+        if extra or len(set(self.table_10_2_seeds)) != len(self.table_10_2_seeds) or not self.table_10_2_seeds:
+            raise ValueError(f"table_10_2_seeds {list(self.table_10_2_seeds)} must be distinct seeds of ch10.seeds {list(self.seeds)}")
         if not self.window[0] <= self.window[1]:
             raise ValueError(f"window must be (first, last) episode, got {self.window}")
         for run in self.table_10_2:

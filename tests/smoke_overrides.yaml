@@ -32,3 +32,4 @@ ch10:
   seeds: [0]
   window: [2, 3]
   experience_buffer_size: 2000
+  table_10_2_seeds: [0]

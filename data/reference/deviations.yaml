@@ -192,3 +192,8 @@
   thesis: "Case 5: target moving at 0.15 m/s on a linear path, obstacle moving randomly on its line; Case 6: random fixed target, obstacle moving randomly in a 1.3 m x 0.75 m area overlapping the production line; Case 7: the obstacle moving in 3-D."
   choice: "Case 5: the target starts uniform on the line and moves along it (y) at 0.15 m/s, reflected at its ends, direction random. Cases 6-7: the obstacle's area is 0.75 m (x) x 1.3 m (y), centred at x = 0.8 m over the line at the path height (Case 7: heights 1.05-1.55 m); it starts uniform in the region with a random direction and, per control step, stops or turns to a new uniform direction at the path's rates, reflected at the region's faces; speed 0.2 m/s."
   params: [ch10.cases]
+- id: D10.4
+  topic: Runs behind Table 10.2
+  thesis: "One training per scenario and strategy (Table 10.2 shows one value each)."
+  choice: "Two seeds per scenario and strategy (ex novo, model transfer, experience transfer): 18 trainings of 550 episodes, about 10 min each on one core. Table 10.1 uses three seeds; the third seed of Table 10.2 is a params change (ch10.table_10_2_seeds) and 9 more trainings away."
+  params: [ch10.table_10_2_seeds]

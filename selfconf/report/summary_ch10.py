@@ -71,7 +71,8 @@ def load_table_10_2(p: Params) -> dict[str, dict[str, list[list[dict]]]]:
     out = {}
     for run in p.ch10.table_10_2:
         modes = {"ex_novo": None, **dict.fromkeys(p.ch10.table_10_2_modes)}
-        paths = {mode: [run_paths(p.data_dir, run.case, run.source, mode, s).train / EPISODES for s in p.ch10.seeds]
+        paths = {mode: [run_paths(p.data_dir, run.case, run.source, mode, s).train / EPISODES
+                        for s in p.ch10.table_10_2_seeds]
                  for mode in modes}
         if all(f.exists() for fs in paths.values() for f in fs):
             out[run.case] = {mode: [read_json(f)["episodes"] for f in fs] for mode, fs in paths.items()}
@@ -86,7 +87,7 @@ def summary(p: Params) -> tuple[dict, dict, dict]:
     sources = {r.case: r.source for r in p.ch10.table_10_2}
     metrics = {"table_10_1": {"source": t.source, "target": t.target, "window": list(p.ch10.window),
                               "seeds": list(p.ch10.seeds), "modes": table_10_1_metrics(runs, p.ch10.window)},
-               "table_10_2": {"window": list(p.ch10.window), "seeds": list(p.ch10.seeds),
+               "table_10_2": {"window": list(p.ch10.window), "seeds": list(p.ch10.table_10_2_seeds),
                               "cases": {case: {"source": sources[case], "modes": table_10_1_metrics(r, p.ch10.window)}
                                         for case, r in t2.items()},
                               "not_run": [c for c in sources if c not in t2]}}
