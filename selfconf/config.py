@@ -633,6 +633,87 @@ class Ch6Cfg(Strict):
         return self
 
 
+# --------------------------------------------------------------------------------------------
+# Chapter 12: UR5 teleoperation, DRL against MPC
+# --------------------------------------------------------------------------------------------
+class TeleopSceneCfg(Strict):
+    """The UR5 scene of Figures 12.1-12.2 in the robot frame O-xyz (z up, +y in front of the
+    robot, the operator sweeps along x). Sizes and placements are ours (the thesis gives none)."""
+
+    #: The robot's base stands on a riser: the table top is this far below the base frame, m.
+    pedestal_height: PosFloat = 0.25
+    table_size: tuple[PosFloat, PosFloat] = (1.6, 1.2)  #: table top, x and y extents, m
+    table_centre: tuple[float, float] = (0.0, 0.25)     #: table top centre (x, y), m
+    box_centre: tuple[float, float] = (0.0, 0.42)       #: box footprint centre (x, y) on the table, m
+    box_size: tuple[PosFloat, PosFloat, PosFloat] = (0.20, 0.16, 0.30)  #: box extents x, y, z, m
+
+    @property
+    def table_z(self) -> float:
+        """Height of the table top in the robot frame, m."""
+        return -self.pedestal_height
+
+    @property
+    def box_centre_3d(self) -> tuple[float, float, float]:
+        """Box centre, m (p_o of (12.1))."""
+        return (self.box_centre[0], self.box_centre[1], self.table_z + 0.5 * self.box_size[2])
+
+
+class OperatorCfg(Strict):
+    """The generated operator data set (Sec 12.3): the thesis recorded a human arm tracker [92];
+    the generator and every number below are ours unless marked."""
+
+    topic: str = "/arm_tracker/hand"  #: geometry_msgs/PointStamped topic in the bags
+    frame_id: str = "base"            #: header.frame_id: the robot frame O-xyz
+    rate_hz: PosFloat = 20.0          #: one point per control step (50 ms)
+    #: p* bounds of Sec 12.3 per axis (thesis), m.
+    bounds: tuple[tuple[float, float], tuple[float, float], tuple[float, float]] = (
+        (-0.57, 0.53), (-0.15, 0.60), (-0.23, 0.72))
+    idle_s: PosFloat = 5.0            #: idle at the start of each segment (thesis)
+    train_points: PosInt = 447_500    #: size of the training set (thesis)
+    train_recordings: PosInt = 250    #: recordings the training set is split into
+    n_test: PosInt = 500              #: test trajectories (thesis)
+    test_steps: PosInt = 800          #: 40 s each (thesis)
+    n_experiments: PosInt = 25        #: Table 12.2 runs (thesis)
+    n_fast: PosInt = 25               #: Set 2 runs on the faster reference
+    fast_factor: Annotated[float, Field(gt=1)] = 2.0  #: Set 2's reference speed-up
+    sweep_s: tuple[PosFloat, PosFloat] = (2.5, 4.5)   #: duration of one left-right sweep
+    tremor_m: NonNegFloat = 0.002     #: RMS of the hand tremor, m
+    tremor_hz: tuple[PosFloat, PosFloat] = (8.0, 12.0)  #: physiological tremor band
+    seed: Annotated[int, Field(ge=0)] = 1212
+
+
+class MPCCfg(Strict):
+    """The MPC of Sec 12.4: FHOCP (12.5) with reward (12.3), solved by Gauss-Newton SQP."""
+
+    horizon: PosInt = 20              #: N (thesis)
+    #: Robot spheres of (12.5d): (link, offset in the link frame x, y, z, radius), m (ours; 7 as the thesis).
+    spheres: tuple[tuple[int, float, float, float, PosFloat], ...] = ()
+    qpsol: Literal["qpoases", "osqp"] = "qpoases"  #: the thesis' ACADO used qpOASES
+    sqp_iterations: PosInt = 3        #: SQP iterations per control step (ours)
+    speed_window: PosInt = 3          #: samples of the backward difference estimating p*-dot (ours)
+
+
+class TeleopEvalCfg(Strict):
+    n_test: PosInt = 500              #: Sec 12.3.1
+    first_steps: PosInt = 360         #: the first 18 s (Sec 12.3.1)
+
+
+class Ch12Cfg(Strict):
+    """Chapter 12: UR5 teleoperation with NAF (Table 12.1) against MPC (Sec 12.4)."""
+
+    episodes: PosInt = 700            #: Sec 12.3
+    seeds: tuple[Annotated[int, Field(ge=0)], ...] = (0,)
+    resume_every: PosInt = 50
+    #: Table 12.1: c1 1000, c2 200, c3 60, delta_T 0.1, g 8, delta_O 0.1.
+    reward: RewardCfg = RewardCfg(d_ref=0.1)
+    env: EnvCfg = EnvCfg()            #: 360 steps of 50 ms, physics at 200 Hz (Sec 12.2.1)
+    naf: NAFCfg = NAFCfg(buffer_size=252_000)
+    scene: TeleopSceneCfg = TeleopSceneCfg()
+    operator: OperatorCfg = OperatorCfg()
+    mpc: MPCCfg = MPCCfg()
+    eval: TeleopEvalCfg = TeleopEvalCfg()
+
+
 class ReportCfg(Strict):
     """Where the report finds the thesis' own values and the claims to judge."""
 
@@ -650,6 +731,7 @@ class Params(Strict):
     ch6: Ch6Cfg = Ch6Cfg()
     ch9: Ch9Cfg
     ch10: Ch10Cfg = Ch10Cfg()
+    ch12: Ch12Cfg = Ch12Cfg()
     report: ReportCfg = ReportCfg()
     #: Where stages write figures and metrics (one paths home for every stage).
     figures_dir: str = "figures"
