@@ -185,6 +185,33 @@ ch10:                      # Chapter 10: transfer learning; training settings ar
   table_10_2_modes: [model, experience]
   table_10_2_seeds: [0, 1]  # ours: Table 10.2's runs (9 trainings per seed; the thesis shows one run)
 
+ch12:                      # Chapter 12: UR5 teleoperation, NAF (Table 12.1) against MPC (Sec 12.4)
+  episodes: 700            # Sec 12.3
+  seeds: [0]               # ours: one training, as the thesis
+  resume_every: 50
+  reward: {c1: 1000.0, c2: 200.0, c3: 60.0, delta: 0.1, p: 8.0, d_ref: 0.1, k_r: 2.0}   # Table 12.1 (k_r: Eq 9.10)
+  env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 190.0}     # Table 12.1, Sec 12.2.1
+  naf: {buffer_size: 252000}   # a whole training (700 x 360); the rest as Chapter 9
+  scene:                   # ours (Figures 12.1-12.2 give no sizes): robot frame, z up, operator at +y
+    pedestal_height: 0.25
+    table_size: [1.6, 1.2]
+    table_centre: [0.0, 0.25]
+    box_centre: [0.0, 0.42]
+    box_size: [0.20, 0.16, 0.30]
+  operator:                # the generated operator data set (selfconf/teleop/operator.py)
+    topic: /arm_tracker/hand
+    bounds: [[-0.57, 0.53], [-0.15, 0.60], [-0.23, 0.72]]   # Sec 12.3
+    idle_s: 5.0            # Sec 12.3
+    train_points: 447500   # Sec 12.3
+    n_test: 500            # Sec 12.3.1
+    test_steps: 800        # Sec 12.3.1: 40 s
+    n_experiments: 25      # Table 12.2
+    n_fast: 25             # Set 2 (ours: as many as Set 1)
+    fast_factor: 2.0       # ours: Set 2's reference is about twice as fast
+    seed: 1212
+  mpc: {horizon: 20, qpsol: qpoases, sqp_iterations: 3, speed_window: 3}   # Sec 12.4 (N = 20); the rest ours
+  eval: {n_test: 500, first_steps: 360, batch: 100, experiment_seed: 0}
+
 report:
   reference: data/reference/thesis_values.yaml
   claims: data/reference/claims.yaml

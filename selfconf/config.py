@@ -687,15 +687,28 @@ class MPCCfg(Strict):
 
     horizon: PosInt = 20              #: N (thesis)
     #: Robot spheres of (12.5d): (link, offset in the link frame x, y, z, radius), m (ours; 7 as the thesis).
-    spheres: tuple[tuple[int, float, float, float, PosFloat], ...] = ()
+    #: Default: ours, cover ur5.CAPSULES (tests/test_mpc.py checks it): shoulder 1, upper arm 2,
+    #: forearm 2 (two spheres of minimal radius per capsule), the wrist group 1 (body 3: its own
+    #: capsule and wrist 2's, which lies on joint 5's axis and so is fixed in body 3's frame), wrist 3 1.
+    spheres: tuple[tuple[int, float, float, float, PosFloat], ...] = (
+        (0, 0.0, 0.0, 0.02, 0.135),
+        (1, -0.0829, 0.0, 0.13585, 0.143),
+        (1, -0.3421, 0.0, 0.13585, 0.143),
+        (2, -0.0798, 0.0, 0.01615, 0.1249),
+        (2, -0.31245, 0.0, 0.01615, 0.1249),
+        (3, 0.0, -0.047325, 0.054575, 0.1173),
+        (5, 0.0, 0.0, 0.04115, 0.0812),
+    )
     qpsol: Literal["qpoases", "osqp"] = "qpoases"  #: the thesis' ACADO used qpOASES
     sqp_iterations: PosInt = 3        #: SQP iterations per control step (ours)
     speed_window: PosInt = 3          #: samples of the backward difference estimating p*-dot (ours)
 
 
 class TeleopEvalCfg(Strict):
-    n_test: PosInt = 500              #: Sec 12.3.1
+    n_test: PosInt = 500              #: test trajectories run (Sec 12.3.1), the first of the test set
     first_steps: PosInt = 360         #: the first 18 s (Sec 12.3.1)
+    batch: PosInt = 100               #: test runs side by side (one policy call per step for all)
+    experiment_seed: Annotated[int, Field(ge=0)] = 0  #: the trained agent of the Sec 12.5 experiments
 
 
 class Ch12Cfg(Strict):

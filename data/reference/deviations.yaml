@@ -197,3 +197,33 @@
   thesis: "One training per scenario and strategy (Table 10.2 shows one value each)."
   choice: "Two seeds per scenario and strategy (ex novo, model transfer, experience transfer): 18 trainings of 550 episodes, about 10 min each on one core. Table 10.1 uses three seeds; the third seed of Table 10.2 is a params change (ch10.table_10_2_seeds) and 9 more trainings away."
   params: [ch10.table_10_2_seeds]
+- id: D12.1
+  topic: UR5 model and scene (Figures 12.1-12.2)
+  thesis: "A UR5 on a table, a box on the table; V-Rep (ODE at 200 Hz), PyRep."
+  choice: "MJCF from the public UR5 CB3 DH table, masses of ur_description, data-sheet limits (+-360 deg, 180 deg/s, 150/28 N m); six capsules as collision geometry; Chapter 9's velocity loop (kv = 190 M_ii(q), gravity compensated, contacts off, a collision is d_O <= 0). The base stands on a 0.25 m riser (table top at z = -0.25 m, so the lowest references, z = -0.23 m, lie just above it); box 0.20 x 0.16 x 0.30 m centred at (0, 0.42) m on the table, in front of the robot; home q = (-90, -90, 90, -90, -90, 0) deg. d_O is the minimum over the box and the table."
+  params: [ch12.scene, ch12.env]
+- id: D12.2
+  topic: Operator data (Sec 12.3)
+  thesis: "447,500 points recorded from a 7-DOF human arm tracker: left-right movements of the hand at varying height, 5 s idle before each segment; p* in [-0.57, 0.53] x [-0.15, 0.60] x [-0.23, 0.72] m; every trajectory would collide if followed perfectly."
+  choice: "Generated (selfconf/teleop/operator.py): minimum-jerk left-right sweeps with random duration, height and depth, small dwells, band-limited 8-12 Hz tremor, within the thesis' bounds and the UR5's reach; low sweeps pass through the box, so every test trajectory and every training window crosses an obstacle. Stored as ROS 2 bags (geometry_msgs/PointStamped, 20 Hz); a training episode plays a random segment of the 250 training recordings after a 5 s idle at its first point. Real tracker bags in the same layout replace them."
+  params: [ch12.operator]
+- id: D12.3
+  topic: Timing of the streamed reference
+  thesis: "The reference is generated at run time by the operator; the controllers receive p* every 50 ms."
+  choice: "Step k places the target at reference[k] and scores the robot against it after the step, while the controller acts on the last sample it received (reference[k-1], in its observation): both controllers are one sample behind the operator."
+  params: []
+- id: D12.4
+  topic: R_n of Eq. (12.2)
+  thesis: "R_n = sum (r - R_O), 'without accounting for the obstacle component'."
+  choice: "R_n = sum (r + c3 R_O) = -sum (c1 R_T + c2 R_A): the reward with its obstacle term removed (the printed r - R_O would subtract it twice, unweighted)."
+  params: [ch12.reward]
+- id: D12.5
+  topic: The MPC solver (Sec 12.5.1)
+  thesis: "ACADO code generation, multiple shooting, Gauss-Newton Hessian, SQP with condensed QPs solved by qpOASES; ROS on a laptop."
+  choice: "CasADi 3.8 (selfconf/mpc/teleop_mpc.py): the same multiple-shooting FHOCP (12.5), Gauss-Newton SQP with a fixed number of iterations per step, warm-started from the shifted plan; sparse QPs solved by CasADi's qpOASES (or OSQP). Seven spheres fixed to the links cover the collision capsules; the box is enclosed by the smallest axis-aligned ellipsoid; sphere-ellipsoid separation uses the ellipsoid inflated by the sphere radius (conservative); p* is extrapolated with a backward-difference speed."
+  params: [ch12.mpc]
+- id: D12.6
+  topic: Real-time experiments (Sec 12.5)
+  thesis: "25 experiments on the real UR5; Set 1 with DRL live, Set 2 with MPC live on a faster reference; the other controller given the recorded reference."
+  choice: "Closed-loop simulation against the generated operator signal, streamed one sample per step; the live run's received reference is written as a bag and the other controller runs on what is read back. A simulated operator does not react to the robot, so live and recorded references coincide: Table 12.2 is Set 1 (25 runs); Set 2 has 25 runs of references sped up 2x."
+  params: [ch12.operator.n_experiments, ch12.operator.n_fast, ch12.operator.fast_factor]

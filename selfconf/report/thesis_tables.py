@@ -19,7 +19,7 @@ from typing import Callable
 import yaml
 
 from selfconf.config import ReportCfg
-from selfconf.report import verdicts_ch6, verdicts_ch9, verdicts_ch10
+from selfconf.report import verdicts_ch6, verdicts_ch9, verdicts_ch10, verdicts_ch12
 from selfconf.report.claims import VERDICTS, ClaimResult, Metrics, MissingMetrics, evaluate, load_evaluators, rel_diff
 
 DEFAULT_DEVIATIONS = "data/reference/deviations.yaml"
@@ -195,6 +195,8 @@ TABLE_SECTIONS: list[TableSection] = [
     ("table_9_2", "ch9", lambda m: m, verdicts_ch9.table_9_2),
     ("table_10_1", "ch10", lambda m: m, verdicts_ch10.table_10_1),
     ("table_10_2", "ch10", lambda m: m, verdicts_ch10.table_10_2),
+    ("table_12_2", "ch12", lambda m: m, verdicts_ch12.table_12_2),
+    ("table_12_3", "ch12", lambda m: m, verdicts_ch12.table_12_3),
 ]
 
 

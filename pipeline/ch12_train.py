@@ -1,0 +1,25 @@
+"""DVC stage: train the NAF teleoperation agent of Chapter 12 with one seed (Sec 12.3, Table 12.1).
+
+    python pipeline/ch12_train.py --seed 0 [--params params.yaml]
+
+Reads the training bags ``<data_dir>/ch12/operator/train/``; writes ``<data_dir>/ch12/train/drl_s<seed>/``
+(weights.npz, episodes.json) and ``<data_dir>/ch12/models/drl_s<seed>/`` (model.zip,
+replay_buffer.pkl). An interrupted run resumes from ``<data_dir>/ch12/.resume/``.
+"""
+
+from __future__ import annotations
+
+from _ch12 import parse
+
+from selfconf.teleop.bags import read_set
+from selfconf.teleop.training import operator_dir, run_paths, train
+
+
+def main(argv=None):
+    p, seed = parse(__doc__, argv)
+    recordings = read_set(operator_dir(p.data_dir, "train"), p.ch12.operator)
+    train(p.ch12, recordings, seed, run_paths(p.data_dir, seed))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,74 @@
+"""Chapter 12: the NAF training on operator recordings (Sec 12.3) and the closed-loop runs behind
+the test of Sec 12.3.1 and Tables 12.2-12.3."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from selfconf.config import Ch12Cfg, EnvCfg, NAFCfg, OperatorCfg, TeleopEvalCfg
+from selfconf.io import read_json
+from selfconf.rl.training import EPISODES, WEIGHTS
+from selfconf.robots import ur5
+from selfconf.teleop import training as T
+from selfconf.teleop.operator import generate_trajectory
+
+CFG = Ch12Cfg(episodes=3, resume_every=1, env=EnvCfg(n_steps=30),
+              naf=NAFCfg(net_arch=(16, 16), batch_size=8, buffer_size=500, learning_starts=5),
+              operator=OperatorCfg(idle_s=0.5), eval=TeleopEvalCfg(first_steps=10, batch=2))
+
+
+@pytest.fixture(scope="module")
+def recordings():
+    return [generate_trajectory(CFG.operator, CFG.scene, 200, np.random.default_rng(k)) for k in range(2)]
+
+
+def test_training_writes_the_artifacts_and_resumes_exactly(tmp_path, recordings):
+    full = T.run_paths(tmp_path / "a", 0)
+    rows = T.train(CFG, recordings, 0, full, progress=False)
+    assert [r["episode"] for r in rows] == [1, 2, 3]
+    saved = read_json(full.train / EPISODES)["episodes"]
+    assert [r["reward"] for r in saved] == pytest.approx([r["reward"] for r in rows])
+    part = T.run_paths(tmp_path / "b", 0)
+    assert len(T.train(CFG, recordings, 0, part, progress=False, stop_after=2)) == 2
+    T.train(CFG, recordings, 0, part, progress=False)
+    assert (part.train / WEIGHTS).read_bytes() == (full.train / WEIGHTS).read_bytes()
+    # the data set is part of the resume key: other recordings never continue this state
+    assert T.config_key(CFG, 0, recordings) != T.config_key(CFG, 0, recordings[:1])
+
+
+def test_training_episode_plays_the_idle_then_a_recorded_segment(recordings):
+    env = T.make_training_env(CFG, recordings, seed=3)
+    env.reset(seed=5)
+    ref = env.task.reference
+    idle = T.idle_steps(CFG)
+    assert idle == 10 and ref.shape == (30, 3)
+    assert np.all(ref[:idle] == ref[idle])  # 0.5 s idle at the segment's first point
+    seg = ref[idle:]
+    assert any(any(np.array_equal(seg, r[s:s + len(seg)]) for s in range(len(r) - len(seg) + 1)) for r in recordings)
+
+
+def test_runs_sum_the_per_step_indices(recordings):
+    refs = [r[:20] for r in recordings]
+    home = ur5.forward_kinematics(ur5.home_qpos())
+    res, seconds = T.run_references(lambda obs: np.zeros((len(obs), 6)), refs, CFG, trace=True)
+    assert res["R_n"].shape == (2,) and seconds >= 0
+    # the robot stays at home: R_n = -c1 sum Huber(|home - p*_k|), R̂_n = -c1 sum d^2/2
+    d = np.linalg.norm(np.stack(refs) - home, axis=2)
+    huber = np.where(d < 0.1, 0.5 * d * d, 0.1 * (d - 0.05))
+    np.testing.assert_allclose(res["R_n"], -1000 * huber.sum(1), rtol=1e-6)
+    np.testing.assert_allclose(res["R_n_first"], -1000 * huber[:, :10].sum(1), rtol=1e-6)
+    np.testing.assert_allclose(res["Rhat_n"], -1000 * 0.5 * (d * d).sum(1), rtol=1e-6)
+    np.testing.assert_allclose(res["p_target"], np.stack(refs))  # what the controller was sent, float64
+    assert res["action"].shape == (2, 20, 6) and res["d_obstacle"].shape == (2, 20)
+    with pytest.raises(ValueError, match="same shape|must all have shape"):
+        T.run_references(lambda obs: np.zeros((len(obs), 6)), [refs[0], refs[1][:10]], CFG)
+
+
+def test_test_policy_batches_and_keeps_reference_order(recordings):
+    refs = [r[:15] for r in recordings] + [recordings[0][5:20]]
+    act = lambda obs: np.zeros((len(obs), 6))  # noqa: E731
+    whole = T.test_policy(act, refs, CFG, progress=False)
+    assert whole["n"] == 3 and len(whole["runs"]["R_n"]) == 3
+    one, _ = T.run_references(act, refs[2:], CFG)
+    assert whole["runs"]["R_n"][2] == pytest.approx(float(one["R_n"][0]))
