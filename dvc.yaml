@@ -527,6 +527,145 @@ stages:
       - ${figures_dir}/fig_10_7.png:
           cache: false
 
+  ch12_operator:
+    cmd: python pipeline/ch12_operator.py
+    deps:
+      - pipeline/ch12_operator.py
+      - pipeline/_ch12.py
+      - selfconf/teleop/operator.py
+      - selfconf/teleop/bags.py
+    params:
+      - ch12.operator
+      - ch12.scene
+    outs:
+      - ${data_dir}/ch12/operator/train
+      - ${data_dir}/ch12/operator/test
+      - ${data_dir}/ch12/operator/experiments
+      - ${data_dir}/ch12/operator/fast
+      - ${data_dir}/ch12/operator/summary.json:
+          cache: false
+
+  ch12_train:
+    matrix:
+      seed: ${ch12.seeds}
+    cmd: python pipeline/ch12_train.py --seed ${item.seed}
+    deps:
+      - pipeline/ch12_train.py
+      - pipeline/_ch12.py
+      - ${data_dir}/ch12/operator/train
+      - selfconf/teleop/training.py
+      - selfconf/teleop/operator.py
+      - selfconf/teleop/bags.py
+      - selfconf/teleop/rewards.py
+      - selfconf/envs/teleoperation.py
+      - selfconf/robots/ur5.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/training.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/robots/comau_smart3.py
+    params:
+      - ch12.episodes
+      - ch12.resume_every
+      - ch12.reward
+      - ch12.env
+      - ch12.naf
+      - ch12.scene
+      - ch12.operator.idle_s
+    outs:
+      - ${data_dir}/ch12/train/drl_s${item.seed}
+      - ${data_dir}/ch12/models/drl_s${item.seed}
+
+  ch12_test:
+    matrix:
+      seed: ${ch12.seeds}
+    cmd: python pipeline/ch12_test.py --seed ${item.seed}
+    deps:
+      - pipeline/ch12_test.py
+      - pipeline/_ch12.py
+      - ${data_dir}/ch12/train/drl_s${item.seed}
+      - ${data_dir}/ch12/operator/test
+      - selfconf/teleop/training.py
+      - selfconf/teleop/bags.py
+      - selfconf/teleop/rewards.py
+      - selfconf/envs/teleoperation.py
+      - selfconf/robots/ur5.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+    params:
+      - ch12.reward
+      - ch12.env
+      - ch12.naf
+      - ch12.scene
+      - ch12.eval
+    outs:
+      - ${data_dir}/ch12/eval/drl_s${item.seed}.json
+
+  ch12_experiments:
+    cmd: python pipeline/ch12_experiments.py
+    deps:
+      - pipeline/ch12_experiments.py
+      - pipeline/_ch12.py
+      - ${data_dir}/ch12/train
+      - ${data_dir}/ch12/operator/experiments
+      - ${data_dir}/ch12/operator/fast
+      - selfconf/teleop/experiments.py
+      - selfconf/teleop/training.py
+      - selfconf/teleop/bags.py
+      - selfconf/teleop/rewards.py
+      - selfconf/mpc/teleop_mpc.py
+      - selfconf/envs/teleoperation.py
+      - selfconf/robots/ur5.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+    params:
+      - ch12.reward
+      - ch12.env
+      - ch12.naf
+      - ch12.scene
+      - ch12.mpc
+      - ch12.eval
+      - ch12.operator
+    outs:
+      - ${data_dir}/ch12/experiments
+
+  ch12_summary:
+    cmd: python pipeline/ch12_summary.py
+    deps:
+      - pipeline/ch12_summary.py
+      - pipeline/_ch12.py
+      - ${data_dir}/ch12/train
+      - ${data_dir}/ch12/eval
+      - ${data_dir}/ch12/experiments
+      - selfconf/report/summary_ch12.py
+      - selfconf/report/figures_ch12.py
+      - selfconf/report/figures_ch10.py
+      - selfconf/report/stats.py
+      - selfconf/report/plotting.py
+      - selfconf/io.py
+    params:
+      - ch12.seeds
+      - ch12.eval
+      - ch12.env.control_dt
+    metrics:
+      - ${metrics_dir}/ch12.json:
+          cache: false
+    outs:
+      - ${figures_dir}/fig_12_3.png:
+          cache: false
+      - ${figures_dir}/fig_12_4.png:
+          cache: false
+      - ${figures_dir}/fig_12_5.png:
+          cache: false
+      - ${figures_dir}/fig_12_6.png:
+          cache: false
+      - ${figures_dir}/fig_12_7.png:
+          cache: false
+
   report:
     cmd: python pipeline/report.py
     deps:

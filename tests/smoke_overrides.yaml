@@ -33,3 +33,11 @@ ch10:
   window: [2, 3]
   experience_buffer_size: 2000
   table_10_2_seeds: [0]
+ch12:
+  episodes: 3
+  resume_every: 1
+  env: {n_steps: 40}
+  naf: {net_arch: [32, 32], batch_size: 16, buffer_size: 1000, learning_starts: 10}
+  operator: {idle_s: 1.0, train_points: 1200, train_recordings: 4, n_test: 3, test_steps: 60, n_experiments: 2, n_fast: 2}
+  mpc: {sqp_iterations: 1}
+  eval: {n_test: 3, first_steps: 30, batch: 2}

@@ -21,7 +21,8 @@ from conftest import ROOT, smoke_params_dict
 
 pytestmark = pytest.mark.integration
 
-GENERATED = ("figures", "metrics", "data/ch5", "data/ch6", "data/ch9", "data/ch10", "thesis_tables.md", "dvc.lock")
+GENERATED = ("figures", "metrics", "data/ch5", "data/ch6", "data/ch9", "data/ch10", "data/ch12", "thesis_tables.md",
+             "dvc.lock")
 
 
 def _env() -> dict:
@@ -134,6 +135,25 @@ def test_smoke_report_judges_chapter_10(smoke_repo):
 
     buf = smoke_repo / "data" / "ch10" / "models" / "case4_from_case3_experience_s0" / "replay_buffer.pkl"
     assert "transitions: 120 of capacity 2000" in "\n".join(inspect(buf))  # 60 transferred + 60 own
+
+
+def test_smoke_report_judges_chapter_12(smoke_repo):
+    text = (smoke_repo / "thesis_tables.md").read_text()
+    for claim in ("C12.train", "C12.test", "C12.2", "C12.3"):
+        line = next(l for l in text.splitlines() if l.startswith(f"| {claim} |"))
+        assert "not yet run" not in line, line
+    assert "### Table 12.2" in text and "| MPC |" in text
+    assert "### Table 12.3" in text and "DRL real-time" in text
+    for number in ("12_3", "12_4", "12_5", "12_6", "12_7"):
+        assert (smoke_repo / "figures" / f"fig_{number}.png").stat().st_size > 1000, number
+    from selfconf.config import load_params
+    from selfconf.teleop.bags import read_set
+
+    p = load_params(smoke_repo / "params.yaml").ch12
+    data = smoke_repo / "data" / "ch12"
+    assert len(read_set(data / "operator" / "test", p.operator)) == 3
+    recorded = read_set(data / "experiments" / "set1_recorded", p.operator)  # what the live DRL run received
+    assert len(recorded) == 2 and recorded[0].shape == (60, 3)
 
 
 def test_bad_params_stop_before_any_output(tmp_path):
