@@ -37,6 +37,9 @@ bench: $(STAMP)
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_env.py
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_naf_pendulum.py
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_naf_peers.py
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_switching_env.py
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_transfer_time.py
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_mpc.py
 
 clean-venv:
 	rm -rf $(VENV)
