@@ -220,7 +220,7 @@
 - id: D12.5
   topic: The MPC solver (Sec 12.5.1)
   thesis: "ACADO code generation, multiple shooting, Gauss-Newton Hessian, SQP with condensed QPs solved by qpOASES; ROS on a laptop."
-  choice: "CasADi 3.8 (selfconf/mpc/teleop_mpc.py): the same multiple-shooting FHOCP (12.5), Gauss-Newton SQP with a fixed number of iterations per step, warm-started from the shifted plan; sparse QPs solved by CasADi's qpOASES (or OSQP). Seven spheres fixed to the links cover the collision capsules; the box is enclosed by the smallest axis-aligned ellipsoid; sphere-ellipsoid separation uses the ellipsoid inflated by the sphere radius (conservative); p* is extrapolated with a backward-difference speed."
+  choice: "CasADi 3.8 (selfconf/mpc/teleop_mpc.py), no code generation: the same multiple-shooting FHOCP (12.5), Gauss-Newton SQP (3 iterations per step at most, warm-started from the shifted plan), the condensed QP in du solved by CasADi's qpOASES (OSQP on the sparse QP as an option). Seven spheres fixed to the links cover the six collision capsules; the box is enclosed by the smallest axis-aligned ellipsoid (semi-axes sqrt(3) x half-extents); a sphere of radius r clears it when outside an ellipsoid that contains the ellipsoid's Minkowski sum with the ball (b_j^2 = a_j^2 + r^2 + r(s + a_j^2/s), s minimising the volume; a_j + r would not be conservative); the table is a plane under every sphere. p* is extrapolated with a 3-step backward-difference speed. A failed QP never stops a run: the step keeps the last good iterate or the shifted plan, and the failures are counted."
   params: [ch12.mpc]
 - id: D12.6
   topic: Real-time experiments (Sec 12.5)
