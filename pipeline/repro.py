@@ -1,12 +1,14 @@
 """``make repro``: ``dvc repro`` with the expensive matrix stages run in parallel processes.
 
 DVC runs one stage at a time, and parallel ``dvc queue`` workers can fail silently
-(architecture.md). So, for each group of independent matrix stages in order (``ch6_train@*``, ``ch6_eval@*``,
-``ch9_train@*``, ``ch9_eval@*``), this runner asks DVC which members are out of date, runs their own ``cmd`` from
-dvc.yaml in ``--jobs`` worker processes, and records each finished one with ``dvc commit`` (which
-hashes its deps and outs exactly as ``dvc repro`` would). A final ``dvc repro`` runs the rest and
-finds the matrix stages up to date. A failed member stops the run after the others finish, with its
-log named; members already committed are kept.
+(architecture.md). So, for each group of independent matrix stages in order (``ch6_train@*``,
+``ch6_eval@*``, ``ch9_train@*``, ...), this runner asks DVC which members are out of date,
+reproduces the stages outside every group that they depend on (``dvc repro``; e.g. the operator
+bags of ``ch12_train@*``), runs the members' own ``cmd`` from dvc.yaml in ``--jobs`` worker
+processes, and records each finished one with ``dvc commit`` (which hashes its deps and outs
+exactly as ``dvc repro`` would). A final ``dvc repro`` runs the rest and finds the matrix stages up
+to date. A failed member stops the run after the others finish, with its log named; members
+already committed are kept.
 
     python pipeline/repro.py [--jobs N] [--dry]
 """
@@ -34,6 +36,21 @@ def _stages(group: str) -> list[tuple[str, str]]:
 
     with Repo() as repo:
         return [(s.addressing, s.cmd) for s in repo.index.stages if s.addressing.startswith(f"{group}@")]
+
+
+def _upstream(addresses: list[str]) -> list[str]:
+    """Stages the members depend on that belong to no parallel group (e.g. ``ch12_operator``,
+    which makes the bags ``ch12_train@*`` reads), in DVC's graph."""
+    import networkx as nx
+    from dvc.repo import Repo
+
+    with Repo() as repo:
+        graph = repo.index.graph  # edges run from a stage to the stages it depends on
+        up = set()
+        for stage in repo.index.stages:
+            if stage.addressing in addresses:
+                up |= {s.addressing for s in nx.descendants(graph, stage)}
+    return sorted(a for a in up if a.split("@")[0] not in PARALLEL_GROUPS)
 
 
 def _outdated(addresses: list[str]) -> list[str]:
@@ -68,6 +85,10 @@ def main(argv=None) -> int:
         print(f"{group}: {len(todo)} of {len(members)} out of date" + (f", running with {args.jobs} jobs" if todo else ""))
         if args.dry or not todo:
             continue
+        before = _upstream(todo)
+        if before and subprocess.run([sys.executable, "-m", "dvc", "repro", *before]).returncode:
+            print(f"stopping: {', '.join(before)} (needed by {group}) failed", file=sys.stderr)
+            return 1
         failed = []
         with ThreadPoolExecutor(max_workers=args.jobs) as pool:  # threads only wait on processes
             for address, rc, secs in pool.map(lambda a: _run(a, members[a]), todo):
