@@ -72,3 +72,20 @@ def test_test_policy_batches_and_keeps_reference_order(recordings):
     assert whole["n"] == 3 and len(whole["runs"]["R_n"]) == 3
     one, _ = T.run_references(act, refs[2:], CFG)
     assert whole["runs"]["R_n"][2] == pytest.approx(float(one["R_n"][0]))
+
+
+def test_mpc_closed_loop_on_the_simulated_ur5_never_collides():
+    """The MPC of Sec 12.4 in the MuJoCo scene (not its own single-integrator model) on a reference
+    through the box: the robot goes around it, and the runs report the indices as for DRL."""
+    from selfconf.config import Params, load_params
+    from selfconf.teleop.experiments import make_mpc, mpc_runs
+    from selfconf.teleop.operator import crosses_obstacle
+
+    base = load_params()
+    p = Params.model_validate({**base.model_dump(), "ch12": CFG.model_dump()})
+    ref = generate_trajectory(CFG.operator, CFG.scene, 120, np.random.default_rng(7))
+    assert crosses_obstacle(ref, CFG.scene)
+    res, seconds, failures = mpc_runs(make_mpc(p), [ref], p)
+    assert res["collisions"][0] == 0 and res["min_d_obstacle"][0] > 0
+    assert res["action"].shape == (1, 120, 6) and np.all(np.abs(res["action"]) <= ur5.velocity_limits())
+    assert failures == 0 and seconds > 0
