@@ -88,7 +88,8 @@ def inspect_episodes(path: Path) -> list[str]:
     if not isinstance(rows, list) or not rows:
         raise ValueError(f"{path}: no 'episodes' rows (not a training log?)")
     last = rows[len(rows) // 2:]
-    run = f"case {data['case']}" if "case" in data else f"cost {data.get('cost')}"
+    key = next((k for k in ("case", "cost", "run") if k in data), None)
+    run = f"{key} {data[key]}" if key else "run ?"
     out = [
         f"training log {path}: {run}, seed {data.get('seed')}, {len(rows)} episodes",
         f"  reward, all episodes:   {_stats([r['reward'] for r in rows])}",
