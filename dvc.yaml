@@ -685,7 +685,10 @@ stages:
       - ${metrics_dir}/ch6.json
       - ${metrics_dir}/ch9.json
       - ${metrics_dir}/ch10.json
+      - ${metrics_dir}/ch12.json
       - benchmarks/results/naf_peers.json
+      - benchmarks/results/transfer_time.json
+      - benchmarks/results/mpc_time.json
     params:
       - report
       - metrics_dir

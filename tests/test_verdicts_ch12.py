@@ -35,7 +35,7 @@ def _metrics(tmp_path, set1, set2, train=-1.1e4, test=(-1.7e4, -8.0e3), test_col
     s1, s2 = set_metrics(set1), set_metrics(set2)
     m = {"train": train_metrics(rows),
          "test": {"n": 500, "steps": 800, "first_steps": 360, "collision_steps": test_collisions,
-                  "R_n": {"mean": test[0]}, "R_n_first": {"mean": test[1]},
+                  "R_n": {"mean": test[0]}, "R_n_first": {"mean": test[1]}, "rms_dt": {"mean": 0.2},
                   "per_seed": {"0": {"R_n": {"std": 2.5e3}}}},
          "table_12_2": s1, "table_12_3": {"set1": s1, "set2": s2}}
     write_json(tmp_path / "ch12.json", m)

@@ -49,8 +49,9 @@ def test_metrics(p: Params) -> dict:
         out["per_seed"][str(s)] = {"R_n": mean_std(runs["R_n"]), "R_n_first": mean_std(runs["R_n_first"]),
                                    "Rhat_n": mean_std(runs["Rhat_n"]), "collision_steps": int(np.sum(runs["collisions"])),
                                    "runs_with_collision": int(np.sum(np.asarray(runs["collisions"]) > 0)),
-                                   "min_d_obstacle": float(np.min(runs["min_d_obstacle"]))}
-    for key in ("R_n", "R_n_first", "Rhat_n"):
+                                   "min_d_obstacle": float(np.min(runs["min_d_obstacle"])),
+                                   "rms_dt": mean_std(runs["rms_dt"])}
+    for key in ("R_n", "R_n_first", "Rhat_n", "rms_dt"):
         out[key] = summarise([e["runs"][key] for e in evals])
     out["collision_steps"] = int(sum(v["collision_steps"] for v in out["per_seed"].values()))
     return out

@@ -15,10 +15,8 @@ from pathlib import Path
 from selfconf.report.claims import ClaimResult, Metrics, MissingMetrics, checks_result, claim, fmt, rel_diff
 
 TIME_RESULTS = Path("benchmarks/results/mpc_time.json")
-#: C12.train: "about -1e4" read as within a factor of 2 of it.
-ABOUT = 2.0
-#: C12.test: reproduced means within this relative difference of the thesis' (ours).
-TEST_TOL = 0.5
+#: C12.train and C12.test: "about" a thesis value read as within this relative difference of it (ours).
+TOL = 0.5
 #: C12.3: "about twice" read as a Set 2 / Set 1 ratio in this range.
 TWICE = (1.5, 2.5)
 #: C12.time: "drastically faster" read as at least this ratio MPC / DRL per step.
@@ -31,13 +29,15 @@ def _ch12(metrics: Metrics) -> dict:
 
 @claim("C12.train")
 def c12_train(metrics: Metrics, spec: dict) -> ClaimResult:
-    """Mean reward of the last training episodes within a factor of 2 of -1e4."""
+    """Mean reward of the last training episodes within 50% of -1e4."""
     t = _ch12(metrics)["train"]
     r = t["final_reward"]["mean"]
-    ok = -1e4 * ABOUT <= r <= -1e4 / ABOUT
-    shown = f"{fmt(r)} (mean of the last {t['final_episodes']} of {t['episodes']} episodes)"
+    d = rel_diff(r, -1e4)
+    ok = abs(d) <= TOL
+    shown = (f"{fmt(r)} (mean of the last {t['final_episodes']} of {t['episodes']} episodes; "
+             f"{fmt(t['final_collisions']['mean'])} collision steps per episode)")
     return ClaimResult(shown, "reproduced" if ok else "not reproduced",
-                       f"{'within' if ok else 'outside'} a factor {ABOUT:g} of -1e4")
+                       f"{100 * d:+.0f}% from -1e4: {'within' if ok else 'outside'} {100 * TOL:.0f}%")
 
 
 @claim("C12.test")
@@ -46,11 +46,11 @@ def c12_test(metrics: Metrics, spec: dict) -> ClaimResult:
     t = _ch12(metrics)["test"]
     rn, rf = t["R_n"]["mean"], t["R_n_first"]["mean"]
     stds = [v["R_n"]["std"] for v in t["per_seed"].values()]
-    checks = [(f"R_n {fmt(rn)} vs -1.69e4 ({100 * rel_diff(rn, -1.69e4):+.0f}%)", abs(rel_diff(rn, -1.69e4)) <= TEST_TOL),
-              (f"first 18 s {fmt(rf)} vs -8.26e3 ({100 * rel_diff(rf, -8.26e3):+.0f}%)", abs(rel_diff(rf, -8.26e3)) <= TEST_TOL),
+    checks = [(f"R_n {fmt(rn)} vs -1.69e4 ({100 * rel_diff(rn, -1.69e4):+.0f}%)", abs(rel_diff(rn, -1.69e4)) <= TOL),
+              (f"first 18 s {fmt(rf)} vs -8.26e3 ({100 * rel_diff(rf, -8.26e3):+.0f}%)", abs(rel_diff(rf, -8.26e3)) <= TOL),
               (f"{t['collision_steps']} collision steps", t["collision_steps"] == 0)]
     shown = (f"R_n {fmt(rn)} (std {', '.join(fmt(s) for s in stds)}); first {t['first_steps']} steps {fmt(rf)}; "
-             f"{t['n']} trajectories, {t['collision_steps']} collision steps")
+             f"{t['n']} trajectories, {t['collision_steps']} collision steps; RMS(d_t) {fmt(t['rms_dt']['mean'])} m")
     return checks_result(checks, shown)
 
 
@@ -72,7 +72,7 @@ def c12_2(metrics: Metrics, spec: dict) -> ClaimResult:
     gain = {k: 100 * rel_diff(s["drl"][k]["mean"], s["mpc"][k]["mean"]) for k in ("R_n", "Rhat_n")}
     shown = (f"DRL R_n {fmt(s['drl']['R_n']['mean'])}, MPC {fmt(s['mpc']['R_n']['mean'])} ({gain['R_n']:+.1f}%); "
              f"DRL R̂_n {fmt(s['drl']['Rhat_n']['mean'])}, MPC {fmt(s['mpc']['Rhat_n']['mean'])} ({gain['Rhat_n']:+.1f}%); "
-             f"{s['runs']} runs")
+             f"{s['runs']} runs; RMS(d_t) DRL {fmt(s['drl']['rms_dt']['mean'])} m, MPC {fmt(s['mpc']['rms_dt']['mean'])} m")
     return checks_result([(n.strip(), ok) for n, ok in checks], shown)
 
 
