@@ -187,7 +187,7 @@ ch10:                      # Chapter 10: transfer learning; training settings ar
 
 ch12:                      # Chapter 12: UR5 teleoperation, NAF (Table 12.1) against MPC (Sec 12.4)
   episodes: 700            # Sec 12.3
-  seeds: [0]               # ours: one training, as the thesis
+  seeds: [0, 1]            # ours: two trainings (the thesis shows one); the experiments use eval.experiment_seed
   resume_every: 50
   reward: {c1: 1000.0, c2: 200.0, c3: 60.0, delta: 0.1, p: 8.0, d_ref: 0.1, k_r: 2.0}   # Table 12.1 (k_r: Eq 9.10)
   env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 190.0}     # Table 12.1, Sec 12.2.1

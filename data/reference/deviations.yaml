@@ -227,3 +227,8 @@
   thesis: "25 experiments on the real UR5; Set 1 with DRL live, Set 2 with MPC live on a faster reference; the other controller given the recorded reference."
   choice: "Closed-loop simulation against the generated operator signal, streamed one sample per step; the live run's received reference is written as a bag and the other controller runs on what is read back. A simulated operator does not react to the robot, so live and recorded references coincide: Table 12.2 is Set 1 (25 runs); Set 2 has 25 runs of references sped up 2x."
   params: [ch12.operator.n_experiments, ch12.operator.n_fast, ch12.operator.fast_factor]
+- id: D12.7
+  topic: Trainings behind Chapter 12
+  thesis: "One training of 700 episodes; its agent is tested and used in the experiments."
+  choice: "Two trainings (seeds 0 and 1), both tested on the 500 test trajectories (C12.test pools them); the experiments of Sec 12.5 use the seed-0 agent (ch12.eval.experiment_seed)."
+  params: [ch12.seeds, ch12.eval.experiment_seed]
