@@ -19,7 +19,7 @@ import numpy as np
 from selfconf.config import Params
 from selfconf.robots import ur5
 from selfconf.teleop.bags import read_set, write_set
-from selfconf.teleop.training import P_TARGET, Q, operator_dir, policy_controller, run_references
+from selfconf.teleop.training import P_TARGET, Q, TRACE_KEYS, operator_dir, policy_controller, run_references
 
 CONTROLLERS = ("drl", "mpc")
 
@@ -80,10 +80,9 @@ def experiment_set(p: Params, policy, name: str, live: str, source: str) -> tupl
     recorded = read_set(rec_dir, c.operator)
     res_rep, s_rep, fail_rep = _run(replay, act_drl, mpc, recorded, p)
     results = {live: res_live, replay: res_rep}
-    trace_keys = ("action", "p_target", "p_e", "d_obstacle")
     out = {"set": name, "live": live, "source": source, "runs": len(refs),
            "mpc_qp_failures": fail_live if live == "mpc" else fail_rep,
-           "controllers": {k: {m: np.asarray(v).tolist() for m, v in results[k].items() if m not in trace_keys}
+           "controllers": {k: {m: np.asarray(v).tolist() for m, v in results[k].items() if m not in TRACE_KEYS}
                            for k in CONTROLLERS}}
-    traces = {f"{k}_{m}": results[k][m][0] for k in CONTROLLERS for m in trace_keys}
+    traces = {f"{k}_{m}": results[k][m][0] for k in CONTROLLERS for m in TRACE_KEYS}
     return out, traces, {live: s_live, replay: s_rep}
