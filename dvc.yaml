@@ -610,7 +610,7 @@ stages:
     deps:
       - pipeline/ch12_experiments.py
       - pipeline/_ch12.py
-      - ${data_dir}/ch12/train
+      - ${data_dir}/ch12/train/drl_s${ch12.eval.experiment_seed}
       - ${data_dir}/ch12/operator/experiments
       - ${data_dir}/ch12/operator/fast
       - selfconf/teleop/experiments.py
