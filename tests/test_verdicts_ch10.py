@@ -112,3 +112,16 @@ def test_c10_2_orderings(tmp_path):
     assert r.verdict == "partly reproduced" and "not yet run: case6, case7" in r.why
     r, _ = _judge2(tmp_path, {}, not_run=["case5", "case6", "case7"])
     assert r.verdict == "not yet run"
+
+
+def test_c10_2_names_the_cases_where_seed_spread_covers_the_effect(tmp_path):
+    # experience helps by +10% with one seed and hurts by -5% with the other: the paired interval holds 0
+    runs = {"ex_novo": [_rows([-2.0e4] * 4, [0.2] * 4), _rows([-2.0e4] * 4, [0.2] * 4)],
+            "model": [_rows([-4.0e4] * 4, [0.2] * 4), _rows([-4.2e4] * 4, [0.2] * 4)],
+            "experience": [_rows([-1.8e4] * 4, [0.2] * 4), _rows([-2.1e4] * 4, [0.2] * 4)]}
+    m = {"table_10_2": {"window": [1, 4], "seeds": [0, 1], "not_run": [],
+                        "cases": {"case5": {"source": "case3", "modes": table_10_1_metrics(runs, (1, 4))}}}}
+    write_json(tmp_path / "ch10.json", m)
+    r = evaluate(SPECS["C10.2"], Metrics(tmp_path))
+    assert "seed spread as large as the effect): case5 experience dR" in r.why
+    assert "case5 model" not in r.why.split("effect):")[1]

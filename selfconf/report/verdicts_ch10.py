@@ -91,7 +91,12 @@ def c10_2(metrics: Metrics, spec: dict) -> ClaimResult:
                 checks.append((f"{case} {a} > {b}", R[a] > R[b]))
         shown.append(f"{case}: " + ", ".join(f"{m} {fmt(R[m])}" for m in order if m in R))
     res = checks_result(checks, "; ".join(shown))
+    spread = [f"{case} {mode} dR [{d['ci95'][0]:+.1f}, {d['ci95'][1]:+.1f}]%"
+              for case, got in t2["cases"].items() for mode, m in got["modes"].items()
+              if (d := m.get("d_reward_pct")) is not None and d["ci95"][0] <= 0 <= d["ci95"][1]]
     why = res.why + (f"; not yet run: {', '.join(t2['not_run'])}" if t2["not_run"] else "")
+    if spread:
+        why += "; paired 95% intervals over seeds contain 0 (seed spread as large as the effect): " + ", ".join(spread)
     verdict = res.verdict if not t2["not_run"] or res.verdict != "reproduced" else "partly reproduced"
     return ClaimResult(res.reproduced, verdict, why)
 
