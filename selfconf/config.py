@@ -726,6 +726,17 @@ class Ch12Cfg(Strict):
     mpc: MPCCfg = MPCCfg()
     eval: TeleopEvalCfg = TeleopEvalCfg()
 
+    @model_validator(mode="after")
+    def _one_sample_per_step(self) -> "Ch12Cfg":
+        # The task plays one reference point per control step, and the bags are read on the
+        # operator.rate_hz grid: the two must be the same clock.
+        if abs(self.operator.rate_hz * self.env.control_dt - 1.0) > 1e-9:
+            raise ValueError(f"operator.rate_hz={self.operator.rate_hz} must be 1 / env.control_dt "
+                             f"(= {1.0 / self.env.control_dt:g} Hz): one reference point per control step")
+        if self.env.n_steps <= round(self.operator.idle_s / self.env.control_dt):
+            raise ValueError(f"env.n_steps={self.env.n_steps} leaves no motion after the {self.operator.idle_s} s idle")
+        return self
+
 
 class ReportCfg(Strict):
     """Where the report finds the thesis' own values and the claims to judge."""

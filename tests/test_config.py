@@ -164,3 +164,14 @@ def test_file_errors_carry_the_file_name(tmp_path, base):
         load_params(f)
     assert str(exc.value).startswith(f"{f}: invalid parameters")
     assert "ch5.vga.sim.dt" in _items(str(exc.value))
+
+
+def test_ch12_reference_rate_must_match_the_control_step(base):
+    bad = copy.deepcopy(base)
+    bad["ch12"]["operator"]["rate_hz"] = 10.0
+    with pytest.raises(ConfigError, match="rate_hz=10.0 must be 1 / env.control_dt"):
+        parse_params(bad)
+    bad = copy.deepcopy(base)
+    bad["ch12"]["env"]["n_steps"] = 100
+    with pytest.raises(ConfigError, match="leaves no motion"):
+        parse_params(bad)
