@@ -527,6 +527,76 @@ stages:
       - ${figures_dir}/fig_10_7.png:
           cache: false
 
+  ch11_train:
+    cmd: python pipeline/ch11_train.py --seed ${ch11.policy_seed}
+    deps:
+      - pipeline/ch11_train.py
+      - selfconf/planning/scenarios.py
+      - selfconf/envs/multi_obstacle.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/training.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/robots/comau_smart3.py
+    params:
+      - ch9.episodes
+      - ch9.resume_every
+      - ch9.reward
+      - ch9.scene
+      - ch9.env
+      - ch9.naf
+      - ch10.cases.case6
+      - ch11.obstacle2
+      - ch11.scenarios
+      - ch11.policy_seed
+    outs:
+      - ${data_dir}/ch11/train/case_c_s${ch11.policy_seed}
+      - ${data_dir}/ch11/models/case_c_s${ch11.policy_seed}
+
+  ch11_eval:
+    matrix:
+      scenario: [A, B, C]
+      strategy: [e2e, hybrid]
+    cmd: python pipeline/ch11_eval.py --scenario ${item.scenario} --strategy ${item.strategy}
+    deps:
+      - pipeline/ch11_eval.py
+      - selfconf/planning/protocol.py
+      - selfconf/planning/hybrid.py
+      - selfconf/planning/sbl.py
+      - selfconf/planning/kinematics.py
+      - selfconf/planning/scenarios.py
+      - selfconf/envs/multi_obstacle.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/robots/comau_smart3.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/training.py
+      - ${data_dir}/ch10/train/case6_from_case2_experience_s${ch11.policy_seed}/weights.npz
+      - ${data_dir}/ch10/train/case7_from_case2_experience_s${ch11.policy_seed}/weights.npz
+      - ${data_dir}/ch11/train/case_c_s${ch11.policy_seed}/weights.npz
+    params:
+      - ch9.scene
+      - ch9.env
+      - ch9.reward
+      - ch9.naf
+      - ch10.cases
+      - ch11.epsilon
+      - ch11.hold_steps
+      - ch11.policy_seed
+      - ch11.scenarios
+      - ch11.obstacle2
+      - ch11.planner
+      - ch11.protocol
+    outs:
+      - ${data_dir}/ch11/eval/${item.scenario}_${item.strategy}
+
   ch12_operator:
     cmd: python pipeline/ch12_operator.py
     deps:

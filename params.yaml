@@ -185,6 +185,24 @@ ch10:                      # Chapter 10: transfer learning; training settings ar
   table_10_2_modes: [model, experience]
   table_10_2_seeds: [0, 1]  # ours: Table 10.2's runs (9 trainings per seed; the thesis shows one run)
 
+ch11:                      # Chapter 11: the hybrid dual-mode planner (Algorithm 3) and its evaluation
+  epsilon: 0.16            # m, Sec 11.4: DRL drives while m = min_i d_oi < epsilon
+  hold_steps: 2            # ours: control steps a mode is kept after a switch ("a short transient")
+  policy_seed: 0           # training seed of the deployed policies (Chapter 10 runs, Case C)
+  scenarios:               # Sec 11.4: scene (a ch10 case) and policy
+    A: {case: case6, policy: case6_from_case2_experience}
+    B: {case: case7, policy: case7_from_case2_experience}
+    C: {case: case6, policy: ch11, two_obstacles: true}
+  obstacle2: {half_size: [0.15, 0.15, 0.15], height: 1.6, motion: random_plane, x: 0.8, path_length: 1.3}
+  planner: {time_limit: 2.0, range: 0.0, resolution: 0.005, simplify: true, speed_scale: 0.25, accel_per_s: 2.0,
+            ik_tolerance: 0.005, ik_iterations: 300, ik_damping: 0.05}
+  protocol: {grid: [20, 25], n_reps: 10, batch: 100, seed_offset: 20000, random_init: true}   # Sec 11.4: 500 targets x 30 (ours: 10 repetitions, D11.1)
+  weld: {n_points: 8, radius: 0.15, tolerance: 0.05, n_steps: 900, n_runs: 10, seed_offset: 30000,
+         obstacle2_motion: deterministic}
+  apf: {k_att: 60.0, k_vel: 15.0, k_null: 8.0, eta: 0.6, rho0: 0.3, v_att: 0.5, n_runs: 10, seed_offset: 40000}
+  planning_problems: 100   # Figure 11.1
+  planning_seed: 1100
+
 ch12:                      # Chapter 12: UR5 teleoperation, NAF (Table 12.1) against MPC (Sec 12.4)
   episodes: 700            # Sec 12.3
   seeds: [0, 1]            # ours: two trainings (the thesis shows one); the experiments use eval.experiment_seed

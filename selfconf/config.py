@@ -738,6 +738,113 @@ class Ch12Cfg(Strict):
         return self
 
 
+# --------------------------------------------------------------------------------------------
+# Chapter 11: the hybrid dual-mode planner (SBL + DRL)
+# --------------------------------------------------------------------------------------------
+class Obstacle2Cfg(Strict):
+    """The second obstacle of Case C and of the welding task (Sec 11.4): "different shape" (a box)
+    at a different height (sizes and placement are ours; the thesis gives none)."""
+
+    half_size: tuple[PosFloat, PosFloat, PosFloat] = (0.15, 0.15, 0.15)  #: m
+    height: PosFloat = 1.6  #: centre height, m (its bottom face at the forearm's height at home)
+    #: ``random_plane``: Case 6's motion in Case 6's area at ``height``; ``deterministic``: back and
+    #: forth along y at ``x`` over ``path_length`` (the welding task's "different behaviour").
+    motion: Literal["random_plane", "deterministic"] = "random_plane"
+    x: PosFloat = 0.8  #: m
+    path_length: PosFloat = 1.3  #: m
+
+
+class WeldCfg(Strict):
+    """The spot-welding task (Figures 11.6-11.7; the path's size and the tolerance are ours)."""
+
+    n_points: PosInt = 8  #: weld points on the circle
+    radius: PosFloat = 0.15  #: m, about the production line's centre
+    tolerance: PosFloat = 0.05  #: m: a point is reached when d_t <= tolerance, then the target advances
+    n_steps: PosInt = 900  #: control steps per run (45 s)
+    n_runs: PosInt = 10  #: runs per strategy (seeds seed_offset + i)
+    seed_offset: Annotated[int, Field(ge=0)] = 30_000
+    obstacle2_motion: Literal["random_plane", "deterministic"] = "deterministic"
+
+
+class PlannerCfg(Strict):
+    """SBL (OMPL) in joint space, then a time law (Sec 11.2; the thesis used V-Rep's SBL and
+    Reflexxes Type II; ours: OMPL's SBL and ruckig with infinite jerk, i.e. trapezoidal)."""
+
+    time_limit: PosFloat = 2.0  #: s per query (never reached without obstacles)
+    range: NonNegFloat = 0.0  #: SBL's maximum motion per tree extension, rad (0: OMPL's default)
+    resolution: Annotated[float, Field(gt=0, lt=1)] = 0.005  #: motion-validity step, fraction of the space extent
+    simplify: bool = True  #: shortcut the path (OMPL's PathSimplifier)
+    #: Trajectory speed and acceleration: fractions of the joint speed limits, and per second.
+    speed_scale: Annotated[float, Field(gt=0, le=1)] = 0.25
+    accel_per_s: PosFloat = 2.0  #: a_max,i = accel_per_s * speed_scale * v_max,i (1/s)
+    ik_tolerance: PosFloat = 0.005  #: m, position IK of the target
+    ik_iterations: PosInt = 300
+    ik_damping: PosFloat = 0.05  #: damped least squares lambda, m
+
+
+class ProtocolCfg(Strict):
+    """The evaluation of Sec 11.4: 500 targets spanning the workspace, each repeated 30 times with a
+    random initial configuration and obstacle."""
+
+    grid: tuple[PosInt, PosInt] = (20, 25)  #: targets on the production line: x (depth) by y (width)
+    n_reps: PosInt = 30
+    batch: PosInt = 100  #: episodes side by side (one policy call per step)
+    seed_offset: Annotated[int, Field(ge=0)] = 20_000
+    random_init: bool = True  #: q0 uniform over the joint ranges (Sec 9.4's definition)
+
+
+class ScenarioCfg(Strict):
+    """One scenario of Sec 11.4: the target and obstacle motion of a Chapter 10 ``case``, and the
+    policy it deploys: a Chapter 10 run (``<case>_from_<source>_<mode>``, seed
+    ``ch11.policy_seed``) or ``ch11``, Case C's own ex-novo training on the two-obstacle state."""
+
+    case: str
+    policy: str
+    two_obstacles: bool = False
+
+
+class APFCfg(Strict):
+    """Khatib's Artificial Potential Fields [64] as the model-based avoidance (Sec 11.4.3; gains ours)."""
+
+    k_att: PosFloat = 60.0  #: 1/s^2, attractive stiffness of the end-effector (operational space)
+    k_vel: PosFloat = 15.0  #: 1/s, operational-space damping
+    k_null: PosFloat = 8.0  #: 1/s, joint-space damping (null space of the 3-D task)
+    eta: PosFloat = 0.6  #: m^3/s^2, repulsive gain (per unit of the point's operational inertia)
+    rho0: PosFloat = 0.3  #: m, influence distance of the obstacles
+    v_att: PosFloat = 0.5  #: m/s, speed bound of the attraction (saturated, as Khatib)
+    n_runs: PosInt = 10  #: Case C episodes per strategy
+    seed_offset: Annotated[int, Field(ge=0)] = 40_000
+
+
+class Ch11Cfg(Strict):
+    """Chapter 11: Algorithm 3 (switch at m = min_i d_oi < epsilon) and its evaluation."""
+
+    epsilon: PosFloat = 0.16  #: m, Sec 11.4
+    hold_steps: PosInt = 2  #: control steps a mode is kept after a switch (ours: "a short transient")
+    policy_seed: Annotated[int, Field(ge=0)] = 0  #: the training seed of the deployed policies
+    obstacle2: Obstacle2Cfg = Obstacle2Cfg()
+    scenarios: dict[str, ScenarioCfg] = {
+        "A": ScenarioCfg(case="case6", policy="case6_from_case2_experience"),
+        "B": ScenarioCfg(case="case7", policy="case7_from_case2_experience"),
+        "C": ScenarioCfg(case="case6", policy="ch11", two_obstacles=True),
+    }
+    planner: PlannerCfg = PlannerCfg()
+    protocol: ProtocolCfg = ProtocolCfg()
+    weld: WeldCfg = WeldCfg()
+    apf: APFCfg = APFCfg()
+    #: Figure 11.1: planning problems with a static obstacle, planned with and without it.
+    planning_problems: PosInt = 100
+    planning_seed: Annotated[int, Field(ge=0)] = 1100
+
+    @model_validator(mode="after")
+    def _check(self) -> "Ch11Cfg":
+        for name, sc in self.scenarios.items():
+            if sc.two_obstacles != (sc.policy == "ch11"):
+                raise ValueError(f"ch11.scenarios.{name}: the two-obstacle state needs policy 'ch11' (Case C's "
+                                 f"own training) and 'ch11' needs two_obstacles")
+        return self
+
+
 class ReportCfg(Strict):
     """Where the report finds the thesis' own values and the claims to judge."""
 
@@ -756,6 +863,7 @@ class Params(Strict):
     ch9: Ch9Cfg
     ch10: Ch10Cfg = Ch10Cfg()
     ch12: Ch12Cfg = Ch12Cfg()
+    ch11: Ch11Cfg = Ch11Cfg()
     report: ReportCfg = ReportCfg()
     #: Where stages write figures and metrics (one paths home for every stage).
     figures_dir: str = "figures"
@@ -774,6 +882,12 @@ class Params(Strict):
         clash = sorted(set(self.ch10.cases) & set(self.ch9.cases))
         if clash:
             raise ValueError(f"ch10.cases {clash} are already ch9.cases")
+        for name, sc in self.ch11.scenarios.items():
+            if sc.case not in self.ch10.cases:
+                raise ValueError(f"ch11.scenarios.{name}.case {sc.case!r} is not one of ch10.cases {sorted(self.ch10.cases)}")
+            if sc.policy != "ch11" and not sc.policy.startswith(f"{sc.case}_from_"):
+                raise ValueError(f"ch11.scenarios.{name}.policy {sc.policy!r} must be a Chapter 10 run of "
+                                 f"{sc.case} ('{sc.case}_from_<source>_<mode>') or 'ch11'")
         missing = [s for s in self.ch10.seeds if s not in self.ch9.seeds]
         if missing:
             raise ValueError(f"ch10.seeds {missing} have no Chapter 9 source or ex-novo run (ch9.seeds {list(self.ch9.seeds)})")

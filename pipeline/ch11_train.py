@@ -1,0 +1,26 @@
+"""DVC stage: Case C's policy (Sec 11.4.2), NAF trained ex novo on the two-obstacle state.
+
+    python pipeline/ch11_train.py --seed 0 [--params params.yaml]
+
+Writes ``<data_dir>/ch11/train/case_c_s<seed>/`` (weights.npz, episodes.json) and
+``models/case_c_s<seed>/`` as a Chapter 9 training; resumes from ``.resume/``.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from selfconf.config import load_params
+from selfconf.planning.scenarios import train_case_c
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--params", default="params.yaml")
+    ap.add_argument("--seed", type=int, required=True)
+    args = ap.parse_args(argv)
+    train_case_c(load_params(args.params), args.seed)
+
+
+if __name__ == "__main__":
+    main()
