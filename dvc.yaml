@@ -597,6 +597,31 @@ stages:
     outs:
       - ${data_dir}/ch11/eval/${item.scenario}_${item.strategy}
 
+  ch11_cases:
+    cmd: python pipeline/ch11_cases.py
+    deps:
+      - pipeline/ch11_cases.py
+      - selfconf/planning
+      - selfconf/envs/multi_obstacle.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/robots/comau_smart3.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/training.py
+      - ${data_dir}/ch11/train/case_c_s${ch11.policy_seed}/weights.npz
+    params:
+      - ch9.scene
+      - ch9.env
+      - ch9.reward
+      - ch9.naf
+      - ch10.cases
+      - ch11
+    outs:
+      - ${data_dir}/ch11/cases
+
   ch12_operator:
     cmd: python pipeline/ch12_operator.py
     deps:
