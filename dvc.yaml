@@ -533,6 +533,7 @@ stages:
       - pipeline/ch11_train.py
       - selfconf/planning/scenarios.py
       - selfconf/envs/multi_obstacle.py
+      - selfconf/envs/weld.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
       - selfconf/rl/noise.py
@@ -570,6 +571,7 @@ stages:
       - selfconf/planning/kinematics.py
       - selfconf/planning/scenarios.py
       - selfconf/envs/multi_obstacle.py
+      - selfconf/envs/weld.py
       - selfconf/envs/collision_avoidance.py
       - selfconf/envs/reward.py
       - selfconf/envs/seeding.py
@@ -603,6 +605,7 @@ stages:
       - pipeline/ch11_cases.py
       - selfconf/planning
       - selfconf/envs/multi_obstacle.py
+      - selfconf/envs/weld.py
       - selfconf/envs/collision_avoidance.py
       - selfconf/envs/reward.py
       - selfconf/envs/seeding.py
@@ -621,6 +624,41 @@ stages:
       - ch11
     outs:
       - ${data_dir}/ch11/cases
+
+  ch11_summary:
+    cmd: python pipeline/ch11_summary.py
+    deps:
+      - pipeline/ch11_summary.py
+      - selfconf/report/summary_ch11.py
+      - selfconf/report/figures_ch11.py
+      - selfconf/report/plotting.py
+      - selfconf/report/stats.py
+      - benchmarks/results/ch11_time.json
+      - ${data_dir}/ch11/eval
+      - ${data_dir}/ch11/cases
+    params:
+      - ch9.scene
+      - ch9.env.control_dt
+      - ch11
+      - figures_dir
+      - metrics_dir
+    outs:
+      - ${metrics_dir}/ch11.json:
+          cache: false
+      - ${figures_dir}/fig_11_1.png:
+          cache: false
+      - ${figures_dir}/fig_11_2.png:
+          cache: false
+      - ${figures_dir}/fig_11_3.png:
+          cache: false
+      - ${figures_dir}/fig_11_4.png:
+          cache: false
+      - ${figures_dir}/fig_11_5.png:
+          cache: false
+      - ${figures_dir}/fig_11_7.png:
+          cache: false
+      - ${figures_dir}/fig_11_8.png:
+          cache: false
 
   ch12_operator:
     cmd: python pipeline/ch12_operator.py
@@ -761,6 +799,36 @@ stages:
       - ${figures_dir}/fig_12_7.png:
           cache: false
 
+  ch13_train:
+    cmd: python pipeline/ch13_train.py
+    deps:
+      - pipeline/ch13_train.py
+      - selfconf/rl/vt6.py
+      - selfconf/envs/vt6.py
+      - selfconf/envs/weld.py
+      - selfconf/robots/epson_vt6.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/training.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/robots/comau_smart3.py
+    params:
+      - ch9.reward
+      - ch9.env
+      - ch9.naf
+      - ch10.cases
+      - ch13.episodes
+      - ch13.seed
+      - ch13.resume_every
+      - ch13.case
+    outs:
+      - ${data_dir}/ch13/train/vt6_s${ch13.seed}
+      - ${data_dir}/ch13/models/vt6_s${ch13.seed}
+
   report:
     cmd: python pipeline/report.py
     deps:
@@ -780,10 +848,12 @@ stages:
       - ${metrics_dir}/ch6.json
       - ${metrics_dir}/ch9.json
       - ${metrics_dir}/ch10.json
+      - ${metrics_dir}/ch11.json
       - ${metrics_dir}/ch12.json
       - benchmarks/results/naf_peers.json
       - benchmarks/results/transfer_time.json
       - benchmarks/results/mpc_time.json
+      - benchmarks/results/ch11_time.json
     params:
       - report
       - metrics_dir

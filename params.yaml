@@ -193,7 +193,7 @@ ch11:                      # Chapter 11: the hybrid dual-mode planner (Algorithm
     A: {case: case6, policy: case6_from_case2_experience}
     B: {case: case7, policy: case7_from_case2_experience}
     C: {case: case6, policy: ch11, two_obstacles: true}
-  obstacle2: {half_size: [0.15, 0.15, 0.15], height: 1.6, motion: random_plane, x: 0.8, path_length: 1.3}
+  obstacle2: {half_size: [0.15, 0.15, 0.15], height: 1.75, motion: random_plane, x: 0.8, path_length: 1.3}
   planner: {time_limit: 2.0, range: 0.0, resolution: 0.005, simplify: true, speed_scale: 0.25, accel_per_s: 2.0,
             ik_tolerance: 0.005, ik_iterations: 300, ik_damping: 0.05}
   protocol: {grid: [20, 25], n_reps: 30, batch: 100, seed_offset: 20000, random_init: true}   # Sec 11.4: 500 targets x 30 repetitions
@@ -202,6 +202,15 @@ ch11:                      # Chapter 11: the hybrid dual-mode planner (Algorithm
   apf: {k_att: 60.0, k_vel: 15.0, k_null: 8.0, eta: 0.6, rho0: 0.3, v_att: 0.5, n_runs: 10, seed_offset: 40000}
   planning_problems: 100   # Figure 11.1
   planning_seed: 1100
+
+ch13:                      # Chapter 13: the Epson VT6 (Table 13.1) and the replay through the controller interface
+  episodes: 550            # Sec 13.2 / Figure 13.7
+  seed: 0
+  resume_every: 50
+  case: case6              # the VT6 task: Case 6's random target and planar obstacle, scaled to the VT6 (ours)
+  weld: {n_points: 8, radius: 0.08, tolerance: 0.03, n_steps: 900, n_runs: 1, seed_offset: 31000}
+  bridge: {host: 127.0.0.1, port: 0, clock: external, stream_every: 1, latency_steps: 0, speed: 50.0, accel: 50.0, settle_s: 10.0}
+  replay: {virtual_topic: /virtual/joint_states, real_topic: /real/joint_states, real_bag: "", rate_hz: 100.0, max_lag_s: 3.0}
 
 ch12:                      # Chapter 12: UR5 teleoperation, NAF (Table 12.1) against MPC (Sec 12.4)
   episodes: 700            # Sec 12.3

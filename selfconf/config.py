@@ -746,7 +746,7 @@ class Obstacle2Cfg(Strict):
     at a different height (sizes and placement are ours; the thesis gives none)."""
 
     half_size: tuple[PosFloat, PosFloat, PosFloat] = (0.15, 0.15, 0.15)  #: m
-    height: PosFloat = 1.6  #: centre height, m (its bottom face at the forearm's height at home)
+    height: PosFloat = 1.75  #: centre height, m (its bottom face 7.5 cm above the forearm at home)
     #: ``random_plane``: Case 6's motion in Case 6's area at ``height``; ``deterministic``: back and
     #: forth along y at ``x`` over ``path_length`` (the welding task's "different behaviour").
     motion: Literal["random_plane", "deterministic"] = "random_plane"
@@ -845,6 +845,49 @@ class Ch11Cfg(Strict):
         return self
 
 
+# --------------------------------------------------------------------------------------------
+# Chapter 13: the Epson VT6 and the replay through the controller interface
+# --------------------------------------------------------------------------------------------
+class BridgeCfg(Strict):
+    """The bridge of Sec 13.2.1 between the virtual VT6 and the controller (emulator); ours."""
+
+    host: str = "127.0.0.1"  #: where the stage starts the controller emulator (loopback only)
+    port: Annotated[int, Field(ge=0, le=65535)] = 0  #: 0: an ephemeral port
+    #: ``external``: lock-step replay (the emulator's clock advances by Wait, repeatable);
+    #: ``wall``: both sides in real time (a live run; not repeatable byte for byte).
+    clock: Literal["external", "wall"] = "external"
+    stream_every: PosInt = 1  #: control steps between two streamed joint configurations
+    latency_steps: Annotated[int, Field(ge=0)] = 0  #: samples held back before sending (link latency)
+    speed: Annotated[float, Field(ge=1, le=100)] = 50.0  #: the controller's Speed (% of Table 13.1)
+    accel: Annotated[float, Field(ge=1, le=100)] = 50.0  #: the controller's Accel (%)
+    settle_s: PosFloat = 10.0  #: longest wait for the arm to reach the start / come to rest, s
+
+
+class ReplayCfg(Strict):
+    """The comparison of the virtual and the real side (Sec 13.2.2, Figures 13.8-13.9)."""
+
+    virtual_topic: str = "/virtual/joint_states"
+    real_topic: str = "/real/joint_states"  #: sensor_msgs/JointState of the robot's side
+    #: A user's recording of the real robot (ROS 1 .bag or ROS 2 bag; JointState on ``real_topic``)
+    #: compared with the virtual run instead of the emulator's side; empty: the emulator's.
+    real_bag: str = ""
+    rate_hz: PosFloat = 100.0  #: grid of the cross-correlation
+    max_lag_s: PosFloat = 3.0
+
+
+class Ch13Cfg(Strict):
+    """Chapter 13: the VT6's collision-avoidance policy (Chapter 9's training, 550 episodes) and the
+    hybrid spot-welding run replayed through the controller interface."""
+
+    episodes: PosInt = 550  #: Sec 13.2
+    seed: Annotated[int, Field(ge=0)] = 0
+    resume_every: PosInt = 50
+    case: str = "case6"  #: the Chapter 10 case whose target and obstacle motion the VT6 task scales
+    weld: WeldCfg = WeldCfg(radius=0.08, tolerance=0.03, n_runs=1, seed_offset=31_000)
+    bridge: BridgeCfg = BridgeCfg()
+    replay: ReplayCfg = ReplayCfg()
+
+
 class ReportCfg(Strict):
     """Where the report finds the thesis' own values and the claims to judge."""
 
@@ -864,6 +907,7 @@ class Params(Strict):
     ch10: Ch10Cfg = Ch10Cfg()
     ch12: Ch12Cfg = Ch12Cfg()
     ch11: Ch11Cfg = Ch11Cfg()
+    ch13: Ch13Cfg = Ch13Cfg()
     report: ReportCfg = ReportCfg()
     #: Where stages write figures and metrics (one paths home for every stage).
     figures_dir: str = "figures"
@@ -888,6 +932,8 @@ class Params(Strict):
             if sc.policy != "ch11" and not sc.policy.startswith(f"{sc.case}_from_"):
                 raise ValueError(f"ch11.scenarios.{name}.policy {sc.policy!r} must be a Chapter 10 run of "
                                  f"{sc.case} ('{sc.case}_from_<source>_<mode>') or 'ch11'")
+        if self.ch13.case not in self.ch10.cases:
+            raise ValueError(f"ch13.case {self.ch13.case!r} is not one of ch10.cases {sorted(self.ch10.cases)}")
         missing = [s for s in self.ch10.seeds if s not in self.ch9.seeds]
         if missing:
             raise ValueError(f"ch10.seeds {missing} have no Chapter 9 source or ex-novo run (ch9.seeds {list(self.ch9.seeds)})")

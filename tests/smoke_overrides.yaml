@@ -33,6 +33,11 @@ ch10:
   window: [2, 3]
   experience_buffer_size: 2000
   table_10_2_seeds: [0]
+ch11:
+  protocol: {grid: [2, 2], n_reps: 2, batch: 4}
+  weld: {n_runs: 1, n_steps: 40}
+  apf: {n_runs: 1}
+  planning_problems: 3
 ch12:
   episodes: 3
   resume_every: 1

@@ -21,8 +21,8 @@ from conftest import ROOT, smoke_params_dict
 
 pytestmark = pytest.mark.integration
 
-GENERATED = ("figures", "metrics", "data/ch5", "data/ch6", "data/ch9", "data/ch10", "data/ch12", "thesis_tables.md",
-             "dvc.lock")
+GENERATED = ("figures", "metrics", "data/ch5", "data/ch6", "data/ch9", "data/ch10", "data/ch11", "data/ch12",
+             "thesis_tables.md", "dvc.lock")
 
 
 def _env() -> dict:
@@ -154,6 +154,21 @@ def test_smoke_report_judges_chapter_12(smoke_repo):
     assert len(read_set(data / "operator" / "test", p.operator)) == 3
     recorded = read_set(data / "experiments" / "set1_recorded", p.operator)  # what the live DRL run received
     assert len(recorded) == 2 and recorded[0].shape == (60, 3)
+
+
+def test_smoke_report_judges_chapter_11(smoke_repo):
+    text = (smoke_repo / "thesis_tables.md").read_text()
+    for claim in ("C11.A", "C11.B", "C11.C", "C11.jitter", "C11.weld", "C11.apf", "C11.plan"):
+        line = next(l for l in text.splitlines() if l.startswith(f"| {claim} |"))
+        assert "not yet run" not in line, line
+    assert "## Chapter 11" in text and "| C | hybrid |" in text
+    for number in ("11_1", "11_2", "11_3", "11_4", "11_5", "11_7", "11_8"):
+        assert (smoke_repo / "figures" / f"fig_{number}.png").stat().st_size > 1000, number
+    import numpy as np
+
+    with np.load(smoke_repo / "data" / "ch11" / "eval" / "C_hybrid" / "results.npz") as z:
+        assert z["i_t"].shape == (2, 4) and z["targets"].shape == (4, 3)  # n_reps x the 2 x 2 grid
+    assert (smoke_repo / "data" / "ch11" / "train" / "case_c_s0" / "weights.npz").exists()
 
 
 def test_bad_params_stop_before_any_output(tmp_path):

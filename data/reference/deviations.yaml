@@ -232,3 +232,48 @@
   thesis: "One training of 700 episodes; its agent is tested and used in the experiments."
   choice: "Two trainings (seeds 0 and 1), both tested on the 500 test trajectories (C12.test pools them); the experiments of Sec 12.5 use the seed-0 agent (ch12.eval.experiment_seed)."
   params: [ch12.seeds, ch12.eval.experiment_seed]
+- id: D11.1
+  topic: Simulator, planner and time law (Sec 11.4.1)
+  thesis: "V-Rep with ODE at 200 Hz, 50 ms steps; V-Rep's SBL planner; trajectories timed by the Reflexxes Type II library."
+  choice: "MuJoCo (the Chapter 9 scene, 50 ms control steps, 200 Hz physics); OMPL 1.7.0's SBL (og.SBL; 2.0.x has none), seeded per query, path shortcut by OMPL's PathSimplifier; ruckig with infinite jerk (time-optimal synchronised trapezoidal profiles, point to point as Reflexxes Type II), at 25% of the joint speed limits and an acceleration of 2/s times that (ours)."
+  params: [ch11.planner]
+- id: D11.2
+  topic: Reading of Algorithm 3
+  thesis: "Each step: if m < epsilon use DRL, else let x_e0 = x_e and use SBL from x_e0 to x*; 'a short time transient is imposed between one switch and another'."
+  choice: "The planner is re-initialised from the current configuration when control returns to it (Sec 11.1: 'the motion planner is once again initialized') and when the target moves, and its trajectory is followed in between (replanning every step would never let a plan run). A switch is allowed 2 control steps after the previous one (ch11.hold_steps); the first step takes the metric's mode. The joints follow the plan through the velocity loop with qdot*_k = (q*(t_k+1) - q_k) / dt, clipped to the speed limits (the thesis assumes q = q*)."
+  params: [ch11.epsilon, ch11.hold_steps]
+- id: D11.3
+  topic: Planning model and goal configuration
+  thesis: "The SBL path is computed without accounting for the obstacles; from the current end-effector pose to the target pose."
+  choice: "Joint-space SBL in the joint ranges with no obstacle: every configuration inside the ranges is valid (OMPL's AllValid checker), as in the simulation, where only the obstacles count as collisions (contacts disabled, no floor or self-collision checks). The goal configuration is the damped least-squares position IK of the target (orientation free, Chapter 9's task being a point) from the current configuration, then from home."
+  params: [ch11.planner]
+- id: D11.4
+  topic: Evaluation protocol (Sec 11.4)
+  thesis: "500 target positions spanning the workspace, random initial robot configuration and obstacle position, repeated 30 times; policies: experience transfer of Cases 6 and 7 for A and B."
+  choice: "The targets are the centres of a 20 x 25 grid over the production line's surface (where Chapter 9's targets are drawn); the initial configuration is uniform over the joint ranges (Chapter 9's 'random initial configuration'); episodes of 360 steps; the same scene seeds for both strategies. A and B deploy the seed-0 runs case{6,7}_from_case2_experience of Chapter 10, trained from the home pose, so random initial poses are outside their training distribution."
+  params: [ch11.protocol, ch11.scenarios, ch11.policy_seed]
+- id: D11.5
+  topic: Case C's second obstacle and policy
+  thesis: "Two obstacles of different shape moving planarly at different heights; the policy trained ex novo on a state with both obstacles."
+  choice: "A 0.3 m cube centred 1.75 m high (its bottom 7.5 cm above the forearm at home; the arm meets it when it rises) with Case 6's random planar motion in Case 6's area, beside Case 6's sphere at 1.05 m; state (9.4) plus the cube's position and speed (26 values); d_O = min(d_o1, d_o2) in the reward (9.6); one training of 550 episodes with Chapter 9's settings (seed 0)."
+  params: [ch11.obstacle2]
+- id: D11.6
+  topic: Jitter (C11.jitter)
+  thesis: "The hybrid removes the 'jittering' of the end-effector while maintaining position (Fig 11.5)."
+  choice: "Quantified per episode as the RMS distance of p_e from its mean over the last 2 s (40 steps), compared per target between the strategies (paired over the same scenes)."
+  params: []
+- id: D11.7
+  topic: Spot welding (Figures 11.6-11.7)
+  thesis: "The target advances along a circular path once reached; two obstacles of different shape and behaviour."
+  choice: "8 points on a 0.15 m circle about the line's centre, reached at d_t <= 0.05 m; runs of 900 steps (45 s) from home, 10 per strategy; Case C's scene and policy with the cube moving back and forth along y (deterministic) and the sphere at random in the plane."
+  params: [ch11.weld]
+- id: D11.8
+  topic: Artificial Potential Fields (Sec 11.4.3)
+  thesis: "The APF approach of [64] (Khatib) with torque compensation from the dynamic model, in the same scenario."
+  choice: "Khatib's operational-space attraction with a saturated desired speed, repulsion of every link's closest point within rho0 = 0.3 m (MuJoCo's distance fromto points through the point Jacobians), joint damping and Coriolis compensation from MuJoCo's model, at 200 Hz as joint torques (the velocity loop off); gains ours. Compared with the end-to-end DRL policy in 10 Case C episodes from home; compute per control step from benchmarks/bench_hybrid.py."
+  params: [ch11.apf]
+- id: D11.9
+  topic: Planning times (Figure 11.1)
+  thesis: "Mean of 100 simulations with random obstacle and target positions: 0.424 s with the obstacle, 0.008 s without."
+  choice: "100 problems (random static sphere in Case 6's area, random target on the line, random start; start and IK goal clear of the sphere), each planned with MuJoCo distance checks per state and without the obstacle; wall times from benchmarks/bench_hybrid.py (never hashed), so the figure comes from benchmarks/results/ch11_time.json."
+  params: [ch11.planning_problems, ch11.planning_seed]

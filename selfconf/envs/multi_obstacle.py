@@ -13,9 +13,9 @@ target, the arm and the reward is the Chapter 9 task's own code; this module add
 * d_O of (9.9) = min(d_o1, d_o2), the minimum over both obstacles (Sec 11.4: "in case of
   multiple obstacles, the minimum among all of the measured distances"); ``last_info`` also has
   ``d_obstacle1`` and ``d_obstacle2``;
-* the ``weld`` target (Figure 11.7): ``WeldCfg.n_points`` points on a circle on the production
-  line; once the tool tip is within ``WeldCfg.tolerance`` of the current point, the target advances
-  to the next one (after the last it stays). ``last_info["welds"]`` counts the points reached.
+* the ``weld`` target (Figure 11.7, :class:`selfconf.envs.weld.WeldSequence`): points on a circle
+  on the production line, each reached at d_t <= ``WeldCfg.tolerance``, then the next;
+  ``last_info["welds"]`` counts the points reached.
 """
 
 from __future__ import annotations
@@ -29,6 +29,8 @@ from dm_env import specs
 
 from selfconf.config import EnvCfg, Obstacle2Cfg, RewardCfg, SceneCfg, TaskCfg, WeldCfg
 from selfconf.envs import collision_avoidance as ca
+from selfconf.envs.weld import WeldSequence
+from selfconf.envs.weld import weld_points as _weld_points
 from selfconf.robots import comau_smart3 as robot
 
 OBSTACLE2_BODY = OBSTACLE2_GEOM = "obstacle2"
@@ -49,12 +51,8 @@ def build_mjcf(scene: SceneCfg, env: EnvCfg, obstacle2: Obstacle2Cfg) -> str:
 
 
 def weld_points(scene: SceneCfg, weld: WeldCfg) -> np.ndarray:
-    """The weld points: ``n_points`` equally spaced on a circle of ``radius`` about the line
-    centre, on the line surface, counter-clockwise from the point nearest the robot (m, (n, 3))."""
-    c = robot.line_centre(scene)
-    a = np.pi + 2.0 * np.pi * np.arange(weld.n_points) / weld.n_points
-    return np.stack([c[0] + weld.radius * np.cos(a), c[1] + weld.radius * np.sin(a),
-                     np.full(weld.n_points, c[2])], axis=1)
+    """The weld points about the line centre (:func:`selfconf.envs.weld.weld_points`), m, (n, 3)."""
+    return _weld_points(scene, weld, robot.line_centre(scene))
 
 
 class Physics(ca.Physics):
@@ -93,7 +91,7 @@ class TwoObstacles(ca.CollisionAvoidance):
         super().__init__(task, scene, env, reward, random)
         self.obstacle2 = obstacle2
         self.weld = weld
-        self._weld_points = None if weld is None else weld_points(scene, weld)
+        self._weld = None if weld is None else WeldSequence(weld_points(scene, weld), weld.tolerance)
         ax, ay = task.obstacle_area
         self._o2_lo = np.array([task.obstacle_area_x - 0.5 * ax, -0.5 * ay])
         self._o2_hi = np.array([task.obstacle_area_x + 0.5 * ax, 0.5 * ay])
@@ -101,8 +99,6 @@ class TwoObstacles(ca.CollisionAvoidance):
         self._o2_vec = np.zeros(3)
         self._o2_stop = 0
         self._o2_speed = 0.0
-        self._weld_index = 0
-        self._welds = 0
 
     def observation_spec(self, physics):
         return OrderedDict((k, specs.Array((n,), np.float64, name=k))
@@ -155,18 +151,17 @@ class TwoObstacles(ca.CollisionAvoidance):
             self._o2_vec = self._draw_direction2()
         self._o2_stop, self._o2_speed = 0, 0.0
         physics.set_obstacle2_position(self._o2_pos)
-        if self._weld_points is not None:
-            self._weld_index, self._welds = 0, 0
-            self._target_pos[:] = self._weld_points[0]
+        if self._weld is not None:
+            self._target_pos[:] = self._weld.reset()
             physics.set_target_position(self._target_pos)
 
     def before_step(self, action, physics):
         super().before_step(action, physics)
         self._advance_obstacle2()
         physics.set_obstacle2_position(self._o2_pos)
-        if self._weld_points is not None and self._weld_index < self._welds:
-            self._weld_index = min(self._welds, len(self._weld_points) - 1)
-            self._target_pos[:] = self._weld_points[self._weld_index]
+        nxt = None if self._weld is None else self._weld.advance()
+        if nxt is not None:
+            self._target_pos[:] = nxt
             physics.set_target_position(self._target_pos)
 
     def after_step(self, physics):
@@ -174,11 +169,8 @@ class TwoObstacles(ca.CollisionAvoidance):
         info = self.last_info
         info["d_obstacle1"] = float(ca.Physics.obstacle_distance(physics))
         info["d_obstacle2"] = float(physics.obstacle2_distance())
-        if self._weld_points is not None:
-            if self._welds == self._weld_index and info["d_target"] <= self.weld.tolerance \
-                    and self._welds < len(self._weld_points):
-                self._welds += 1
-            info["welds"] = self._welds
+        if self._weld is not None:
+            info["welds"] = self._weld.update(info["d_target"])
 
     def get_observation(self, physics):
         obs = super().get_observation(physics)

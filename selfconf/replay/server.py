@@ -98,8 +98,8 @@ class Controller:
                 r.reset()
             case spel.Quit():
                 return "OK bye"
-            case spel.StreamCmd():
-                pass        # per connection: the server acts on it
+            case spel.StreamCmd() | spel.Wait():
+                pass        # per connection / the clock: the server acts on it
         return "OK"
 
 
@@ -126,11 +126,20 @@ async def read_lines(reader: asyncio.StreamReader, max_line: int = MAX_LINE) -> 
 
 
 class ReplayServer:
-    """asyncio TCP server of the emulator; ``port=0`` binds an ephemeral port (see :attr:`port`)."""
+    """asyncio TCP server of the emulator; ``port=0`` binds an ephemeral port (see :attr:`port`).
+
+    ``clock="wall"``: the servo loop runs in real time (times ``time_scale``) and ``Wait t`` replies
+    after t s. ``clock="external"``: there is no servo loop; emulated time advances only by ``Wait t``
+    (t s of servo ticks, then the reply), so a client that streams targets and waits in turn gets
+    the same motion at every run (the lock-step replay of :mod:`selfconf.replay.bridge`).
+    """
 
     def __init__(self, host: str = "127.0.0.1", port: int = 0, robot: Robot | None = None,
                  cfg: MotionConfig | None = None, time_scale: float = 1.0, max_clients: int = 16,
-                 max_line: int = MAX_LINE):
+                 max_line: int = MAX_LINE, clock: str = "wall"):
+        if clock not in ("wall", "external"):
+            raise ValueError(f"clock must be 'wall' or 'external', got {clock!r}")
+        self.clock = clock
         self.host, self.port = host, port
         self.robot = robot or Robot(cfg)
         self.controller = Controller(self.robot)
@@ -143,7 +152,8 @@ class ReplayServer:
         """Bind and start serving and the servo loop; :attr:`port` is then the bound port."""
         self._server = await asyncio.start_server(self._handle, self.host, self.port)
         self.port = self._server.sockets[0].getsockname()[1]
-        self._servo = asyncio.create_task(self._servo_loop())
+        if self.clock == "wall":
+            self._servo = asyncio.create_task(self._servo_loop())
 
     async def stop(self) -> None:
         """Stop accepting, close every connection and stop the servo loop."""
@@ -194,6 +204,11 @@ class ReplayServer:
                 else:
                     reply, cmd = self.controller.handle(line)
                 ok = reply.startswith(("OK", "JS"))
+                if isinstance(cmd, spel.Wait) and ok:
+                    if self.clock == "external":
+                        self.robot.step(cmd.seconds)
+                    else:
+                        await asyncio.sleep(cmd.seconds / self.time_scale)
                 if isinstance(cmd, spel.StreamCmd) and ok:
                     if push is not None:
                         push.cancel()

@@ -23,6 +23,9 @@ Grammar (``[...]`` optional, ``|`` alternatives, ``<cond>`` below)::
     Where | JointState                             query -> ``JS t=.. q=.. qd=.. busy=.. estop=..``
     Fault                                          query the e-stop reason -> ``OK <reason>|none``
     Stream On hz | Stream Off                      push ``PUSH JS ...`` lines at hz (0 < hz <= 500)
+    Wait t                                         SPEL+'s Wait: reply after t s (0 <= t <= 60); on
+                                                   an ``external`` clock it advances the emulated
+                                                   time by t instead (lock-step replay)
     EStop                                          emergency stop
     Reset                                          clear the emergency stop (once the arm is halted)
     Quit                                           close this connection
@@ -49,6 +52,8 @@ MAX_LINE = 1024
 N_INPUTS = 16
 #: Largest ``Stream On`` rate, Hz.
 MAX_STREAM_HZ = 500.0
+#: Longest ``Wait``, s.
+MAX_WAIT_S = 60.0
 
 E_PARSE, E_LINE, E_ASCII = 10, 11, 12          # malformed, oversized, non-ASCII line
 E_RANGE, E_LIMIT, E_REACH, E_NONFINITE = 20, 21, 22, 23   # joint range, speed/accel, IK, NaN/inf
@@ -183,6 +188,13 @@ class StreamCmd:
 
 
 @dataclass(frozen=True)
+class Wait:
+    """``Wait t``: t seconds (SPEL+'s Wait statement; see :class:`selfconf.replay.server.ReplayServer`)."""
+
+    seconds: float
+
+
+@dataclass(frozen=True)
 class EStop:
     pass
 
@@ -198,7 +210,7 @@ class Quit:
 
 
 Command = (Go | Move | StreamJ | SetCP | Speed | Accel | SpeedS | AccelS | SetSw | SwQuery | Where
-           | FaultQuery | StreamCmd | EStop | Reset | Quit)
+           | FaultQuery | StreamCmd | Wait | EStop | Reset | Quit)
 
 _NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[+-]?(?:nan|inf|infinity)", re.I)
 _MOTION = re.compile(r"(go|move)\s+(ja|p)\s*\((.*?)\)\s*(?:till\s+(.*))?", re.I | re.S)
@@ -302,6 +314,11 @@ def _parse_text(line: str) -> Command:
     m = _TERM.fullmatch(line)
     if m and m[2] is None:
         return SwQuery(_bit(m[1]))
+    if key == "wait":
+        t = number(rest, "Wait")
+        if not 0.0 <= t <= MAX_WAIT_S:
+            raise CommandError(E_LIMIT, f"Wait {t:g} s outside [0, {MAX_WAIT_S:g}]")
+        return Wait(t)
     if key == "stream":
         m = re.fullmatch(r"(on)\s+(\S+)|(off)", rest, re.I)
         if not m:

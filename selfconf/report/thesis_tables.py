@@ -19,7 +19,7 @@ from typing import Callable
 import yaml
 
 from selfconf.config import ReportCfg
-from selfconf.report import verdicts_ch6, verdicts_ch9, verdicts_ch10, verdicts_ch12
+from selfconf.report import verdicts_ch6, verdicts_ch9, verdicts_ch10, verdicts_ch11, verdicts_ch12
 from selfconf.report.claims import VERDICTS, ClaimResult, Metrics, MissingMetrics, evaluate, load_evaluators, rel_diff
 
 DEFAULT_DEVIATIONS = "data/reference/deviations.yaml"
@@ -231,6 +231,16 @@ def chapter_6_section(metrics: Metrics) -> list[str]:
     return out + verdicts_ch6.ch6_table(data) + [""]
 
 
+def chapter_11_section(claims: list[dict], metrics: Metrics) -> list[str]:
+    """Chapter 11 (no thesis table): the indices of Sec 11.4 per case and strategy, from ``ch11.json``."""
+    out = ["## Chapter 11: the hybrid planner, indices of Sec 11.4", ""]
+    try:
+        data = metrics.get("ch11")
+    except MissingMetrics:
+        return out + ["not yet run (`ch11.json` not produced yet)", ""]
+    return out + verdicts_ch11.ch11_table(data, {c["id"]: c for c in claims}) + [""]
+
+
 def sensitivity_section(thesis_values: dict, metrics: Metrics) -> list[str]:
     """How Example 1's joint-1 numbers of Table 5.4 move with the open Comau choices
     (``ch5_sensitivity.json``), under a first row holding the thesis' own joint-1 values."""
@@ -277,7 +287,8 @@ def deviations_section(path: str | Path) -> list[str]:
 def render(cfg: ReportCfg, metrics_root: str | Path, deviations_path: str | Path = DEFAULT_DEVIATIONS) -> str:
     """The full text of ``thesis_tables.md`` (ends with one newline)."""
     metrics = Metrics(metrics_root)
-    results = judge(load_claims(cfg.claims), metrics)
+    claims = load_claims(cfg.claims)
+    results = judge(claims, metrics)
     lines = [
         *header_section(cfg),
         *counts_section(verdict_counts(results)),
@@ -285,6 +296,7 @@ def render(cfg: ReportCfg, metrics_root: str | Path, deviations_path: str | Path
         *tables_section(load_yaml(cfg.reference), metrics),
         *sensitivity_section(load_yaml(cfg.reference), metrics),
         *chapter_6_section(metrics),
+        *chapter_11_section(claims, metrics),
         *deviations_section(deviations_path),
     ]
     return "\n".join(lines).rstrip("\n") + "\n"

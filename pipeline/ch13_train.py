@@ -1,0 +1,25 @@
+"""DVC stage: the Epson VT6's collision-avoidance policy (Sec 13.2, Figure 13.7).
+
+    python pipeline/ch13_train.py [--params params.yaml]
+
+Writes ``<data_dir>/ch13/train/vt6_s<seed>/`` (weights.npz, episodes.json) and ``models/vt6_s<seed>/``
+as a Chapter 9 training; resumes from ``.resume/``.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from selfconf.config import load_params
+from selfconf.rl import vt6
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--params", default="params.yaml")
+    args = ap.parse_args(argv)
+    vt6.train(load_params(args.params))
+
+
+if __name__ == "__main__":
+    main()
