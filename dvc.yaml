@@ -829,6 +829,63 @@ stages:
       - ${data_dir}/ch13/train/vt6_s${ch13.seed}
       - ${data_dir}/ch13/models/vt6_s${ch13.seed}
 
+  ch13_replay:
+    cmd: python pipeline/ch13_replay.py
+    deps:
+      - pipeline/ch13_replay.py
+      - selfconf/replay
+      - selfconf/rl/vt6.py
+      - selfconf/envs/vt6.py
+      - selfconf/envs/weld.py
+      - selfconf/robots/epson_vt6.py
+      - selfconf/planning/hybrid.py
+      - selfconf/planning/sbl.py
+      - selfconf/planning/kinematics.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/training.py
+      - ${data_dir}/ch13/train/vt6_s${ch13.seed}/weights.npz
+    params:
+      - ch9.env
+      - ch9.reward
+      - ch9.naf
+      - ch10.cases
+      - ch11.planner
+      - ch11.hold_steps
+      - ch13
+    outs:
+      - ${data_dir}/ch13/replay
+
+  ch13_summary:
+    cmd: python pipeline/ch13_summary.py
+    deps:
+      - pipeline/ch13_summary.py
+      - selfconf/report/summary_ch13.py
+      - selfconf/report/figures_ch13.py
+      - selfconf/report/plotting.py
+      - selfconf/replay/bags.py
+      - selfconf/replay/analysis.py
+      - selfconf/robots/epson_vt6.py
+      - ${data_dir}/ch13/train/vt6_s${ch13.seed}/episodes.json
+      - ${data_dir}/ch13/replay
+    params:
+      - ch9.env
+      - ch13
+      - figures_dir
+      - metrics_dir
+    outs:
+      - ${metrics_dir}/ch13.json:
+          cache: false
+      - ${figures_dir}/fig_13_7.png:
+          cache: false
+      - ${figures_dir}/fig_13_8.png:
+          cache: false
+      - ${figures_dir}/fig_13_9.png:
+          cache: false
+
   report:
     cmd: python pipeline/report.py
     deps:
@@ -850,6 +907,7 @@ stages:
       - ${metrics_dir}/ch10.json
       - ${metrics_dir}/ch11.json
       - ${metrics_dir}/ch12.json
+      - ${metrics_dir}/ch13.json
       - benchmarks/results/naf_peers.json
       - benchmarks/results/transfer_time.json
       - benchmarks/results/mpc_time.json

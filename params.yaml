@@ -208,6 +208,7 @@ ch13:                      # Chapter 13: the Epson VT6 (Table 13.1) and the repl
   seed: 0
   resume_every: 50
   case: case6              # the VT6 task: Case 6's random target and planar obstacle, scaled to the VT6 (ours)
+  epsilon: 0.10            # ours: Sec 11.4's 0.16 m scaled with the VT6 scene (x0.63); planner and hold-off: ch11
   weld: {n_points: 8, radius: 0.08, tolerance: 0.03, n_steps: 900, n_runs: 1, seed_offset: 31000}
   bridge: {host: 127.0.0.1, port: 0, clock: external, stream_every: 1, latency_steps: 0, speed: 50.0, accel: 50.0, settle_s: 10.0}
   replay: {virtual_topic: /virtual/joint_states, real_topic: /real/joint_states, real_bag: "", rate_hz: 100.0, max_lag_s: 3.0}

@@ -883,6 +883,9 @@ class Ch13Cfg(Strict):
     seed: Annotated[int, Field(ge=0)] = 0
     resume_every: PosInt = 50
     case: str = "case6"  #: the Chapter 10 case whose target and obstacle motion the VT6 task scales
+    #: Algorithm 3's threshold in the VT6 scene (ours: Sec 11.4's 0.16 m scaled with the scene, x0.63);
+    #: the planner and the hold-off are Chapter 11's.
+    epsilon: PosFloat = 0.10
     weld: WeldCfg = WeldCfg(radius=0.08, tolerance=0.03, n_runs=1, seed_offset=31_000)
     bridge: BridgeCfg = BridgeCfg()
     replay: ReplayCfg = ReplayCfg()

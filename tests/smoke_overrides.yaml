@@ -38,6 +38,10 @@ ch11:
   weld: {n_runs: 1, n_steps: 40}
   apf: {n_runs: 1}
   planning_problems: 3
+ch13:
+  episodes: 3
+  resume_every: 1
+  weld: {n_steps: 40}
 ch12:
   episodes: 3
   resume_every: 1

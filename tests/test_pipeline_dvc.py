@@ -21,7 +21,7 @@ from conftest import ROOT, smoke_params_dict
 
 pytestmark = pytest.mark.integration
 
-GENERATED = ("figures", "metrics", "data/ch5", "data/ch6", "data/ch9", "data/ch10", "data/ch11", "data/ch12",
+GENERATED = ("figures", "metrics", "data/ch5", "data/ch6", "data/ch9", "data/ch10", "data/ch11", "data/ch12", "data/ch13",
              "thesis_tables.md", "dvc.lock")
 
 

@@ -25,9 +25,11 @@ class KinematicModel:
 
     ``obstacle_geoms``: names of the geoms that the planning model treats as obstacles (their
     poses are those of the mocap bodies set by :meth:`place`); empty = "without obstacles".
+    ``joint_limits`` (6, 2) rad: the arm's ranges (default: the Comau's); any arm whose MJCF uses
+    the Comau model's site and geom names (the VT6 of Chapter 13 does) plans here.
     """
 
-    def __init__(self, xml: str, obstacle_geoms: Sequence[str] = ()):
+    def __init__(self, xml: str, obstacle_geoms: Sequence[str] = (), joint_limits: np.ndarray | None = None):
         self.model = mujoco.MjModel.from_xml_string(xml)
         self.data = mujoco.MjData(self.model)
         m = self.model
@@ -39,7 +41,7 @@ class KinematicModel:
             if gid < 0:
                 raise ValueError(f"planning model: no geom named {g!r} in the scene")
             self._obstacles.append(gid)
-        lim = robot.joint_limits()
+        lim = robot.joint_limits() if joint_limits is None else np.asarray(joint_limits, float)
         self.q_lo, self.q_hi = lim[:, 0].copy(), lim[:, 1].copy()
         self._jac = np.zeros((3, m.nv))
         self.checks = 0  #: configurations whose clearance was computed (the planner's work)
