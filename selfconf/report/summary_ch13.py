@@ -4,7 +4,8 @@ and the replay's fidelity (Figures 13.8-13.9, Sec 13.2.2).
 The real side is the controller emulator's recording (``<data_dir>/ch13/replay/real``) or, when
 ``ch13.replay.real_bag`` names one, a user's recording of the real robot (ROS 1 or ROS 2,
 sensor_msgs/JointState on ``ch13.replay.real_topic``). Both sides' end-effector positions come from
-their joint states through the same kinematics (``epson_vt6.ee_position``). The delay is the
+their joint states through the same kinematics (``epson_vt6.ee_position``); each side's time starts
+at its first message (a recording of the real robot starts with the streaming). The delay is the
 cross-correlation lag of the two paths (:func:`selfconf.replay.analysis.fidelity`); the tracking
 error is given raw and after aligning for the delay. On the real side the distances to the target
 and to the (virtual) obstacle are those of the recorded configuration at the virtual scene's
@@ -57,6 +58,7 @@ def load_sides(p: Params) -> dict[str, np.ndarray]:
     _, obstacle = bags.read_points(root / "virtual", VIRTUAL_TOPICS["obstacle"])
     real = Path(r.real_bag) if r.real_bag else root / "real"
     t_r, q_r = bags.read_joint_states(real, r.real_topic, epson_vt6.JOINT_NAMES)
+    t_v, t_r = t_v - t_v[0], t_r - t_r[0]  # each side's clock from its first message: the streaming's start
     p_v = np.array([epson_vt6.ee_position(q) for q in q_v])
     p_r = np.array([epson_vt6.ee_position(q) for q in q_r])
     return {"t_v": t_v, "q_v": q_v, "p_v": p_v, "target": target, "obstacle": obstacle,
