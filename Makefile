@@ -43,6 +43,7 @@ bench: $(STAMP)
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_switching_env.py
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_transfer_time.py
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_mpc.py
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_hybrid.py
 
 clean-venv:
 	rm -rf $(VENV)

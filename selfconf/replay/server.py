@@ -285,3 +285,33 @@ class ServerThread:
 
     def __exit__(self, *exc: object) -> None:
         self.stop()
+
+
+def main(argv=None) -> None:
+    """Run the emulator as a standalone TCP server: ``python -m selfconf.replay.server [--port 5000]``."""
+    import argparse
+
+    ap = argparse.ArgumentParser(description="Epson VT6 controller emulator (SPEL+-style commands over TCP)")
+    ap.add_argument("--host", default="127.0.0.1", help="bind address (default: loopback only)")
+    ap.add_argument("--port", type=int, default=5000, help="0: an ephemeral port")
+    ap.add_argument("--clock", choices=("wall", "external"), default="wall")
+    args = ap.parse_args(argv)
+
+    async def serve():
+        srv = ReplayServer(args.host, args.port, clock=args.clock)
+        await srv.start()
+        print(f"controller emulator listening on {srv.host}:{srv.port} ({srv.clock} clock); Ctrl-C stops it",
+              flush=True)
+        try:
+            await asyncio.Event().wait()
+        finally:
+            await srv.stop()
+
+    try:
+        asyncio.run(serve())
+    except KeyboardInterrupt:
+        pass
+
+
+if __name__ == "__main__":
+    main()
