@@ -29,7 +29,7 @@ from dm_env import specs
 
 from selfconf.config import EnvCfg, Obstacle2Cfg, RewardCfg, SceneCfg, TaskCfg, WeldCfg
 from selfconf.envs import collision_avoidance as ca
-from selfconf.envs.weld import WeldSequence
+from selfconf.envs.weld import WeldSequence, WeldTarget
 from selfconf.envs.weld import weld_points as _weld_points
 from selfconf.robots import comau_smart3 as robot
 
@@ -80,7 +80,7 @@ class Physics(ca.Physics):
         return min(super().obstacle_distance(distmax), self.obstacle2_distance(distmax))
 
 
-class TwoObstacles(ca.CollisionAvoidance):
+class TwoObstacles(WeldTarget, ca.CollisionAvoidance):
     """A Chapter 9 case with a second, box-shaped obstacle, and optionally the weld target."""
 
     def __init__(self, task: TaskCfg, scene: SceneCfg, env: EnvCfg, reward: RewardCfg,
@@ -151,26 +151,17 @@ class TwoObstacles(ca.CollisionAvoidance):
             self._o2_vec = self._draw_direction2()
         self._o2_stop, self._o2_speed = 0, 0.0
         physics.set_obstacle2_position(self._o2_pos)
-        if self._weld is not None:
-            self._target_pos[:] = self._weld.reset()
-            physics.set_target_position(self._target_pos)
 
     def before_step(self, action, physics):
         super().before_step(action, physics)
         self._advance_obstacle2()
         physics.set_obstacle2_position(self._o2_pos)
-        nxt = None if self._weld is None else self._weld.advance()
-        if nxt is not None:
-            self._target_pos[:] = nxt
-            physics.set_target_position(self._target_pos)
 
     def after_step(self, physics):
         super().after_step(physics)
         info = self.last_info
         info["d_obstacle1"] = float(ca.Physics.obstacle_distance(physics))
         info["d_obstacle2"] = float(physics.obstacle2_distance())
-        if self._weld is not None:
-            info["welds"] = self._weld.update(info["d_target"])
 
     def get_observation(self, physics):
         obs = super().get_observation(physics)

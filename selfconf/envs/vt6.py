@@ -21,11 +21,11 @@ from dm_control.rl import control
 from selfconf.config import EnvCfg, RewardCfg, SceneCfg, TaskCfg, WeldCfg
 from selfconf.envs import collision_avoidance as ca
 from selfconf.envs.gym_adapter import DmControlGym
-from selfconf.envs.weld import WeldSequence, weld_points
+from selfconf.envs.weld import WeldSequence, WeldTarget, weld_points
 from selfconf.robots import epson_vt6 as robot
 
 
-class VT6Task(ca.CollisionAvoidance):
+class VT6Task(WeldTarget, ca.CollisionAvoidance):
     """Chapter 9's task with the VT6's joint ranges and speeds, optionally the weld target."""
 
     def __init__(self, task: TaskCfg, scene: SceneCfg, env: EnvCfg, reward: RewardCfg,
@@ -36,24 +36,6 @@ class VT6Task(ca.CollisionAvoidance):
         self._v_max = robot.velocity_limits()
         self._v_lo = -self._v_max
         self._weld = None if weld is None else WeldSequence(weld_points(scene, weld), weld.tolerance)
-
-    def initialize_episode(self, physics):
-        super().initialize_episode(physics)
-        if self._weld is not None:
-            self._target_pos[:] = self._weld.reset()
-            physics.set_target_position(self._target_pos)
-
-    def before_step(self, action, physics):
-        super().before_step(action, physics)
-        nxt = None if self._weld is None else self._weld.advance()
-        if nxt is not None:
-            self._target_pos[:] = nxt
-            physics.set_target_position(self._target_pos)
-
-    def after_step(self, physics):
-        super().after_step(physics)
-        if self._weld is not None:
-            self.last_info["welds"] = self._weld.update(self.last_info["d_target"])
 
 
 def make_env(task: TaskCfg, scene: SceneCfg, env: EnvCfg, reward: RewardCfg, weld: WeldCfg | None = None,

@@ -47,3 +47,28 @@ class WeldSequence:
         if self.welds == self.index and d_target <= self.tolerance and self.welds < len(self.points):
             self.welds += 1
         return self.welds
+
+
+class WeldTarget:
+    """Mixin of a Chapter 9 task (before it in the bases) that makes its target a
+    :class:`WeldSequence` when ``self._weld`` is one (``None``: the task's own target)."""
+
+    _weld: WeldSequence | None = None
+
+    def initialize_episode(self, physics):
+        super().initialize_episode(physics)
+        if self._weld is not None:
+            self._target_pos[:] = self._weld.reset()
+            physics.set_target_position(self._target_pos)
+
+    def before_step(self, action, physics):
+        super().before_step(action, physics)
+        nxt = None if self._weld is None else self._weld.advance()
+        if nxt is not None:
+            self._target_pos[:] = nxt
+            physics.set_target_position(self._target_pos)
+
+    def after_step(self, physics):
+        super().after_step(physics)
+        if self._weld is not None:
+            self.last_info["welds"] = self._weld.update(self.last_info["d_target"])

@@ -5,21 +5,15 @@ from __future__ import annotations
 import numpy as np
 
 from selfconf.io import save_figure
-from selfconf.report.figures_ch10 import _seed_lines
+from selfconf.report.figures_ch12 import fig_learning
 from selfconf.report.plotting import MEAS_COLOR, REF_COLOR, subplots
 
 REAL_COLOR = "tab:cyan"
 
 
 def fig_training(rows: list[dict], path, title: str):
-    fig, ax = subplots(1, 1, width=6.5, height=3.4)
-    _seed_lines(ax, [rows], "reward", MEAS_COLOR, "NAF, Epson VT6")
-    ax.set_xlabel("episode")
-    ax.set_ylabel("cumulative reward (9.6)")
-    ax.legend(loc="lower right")
-    ax.set_title(title)
-    fig.tight_layout()
-    save_figure(fig, path)
+    """Figure 13.7: the reward per episode of the VT6's training (Chapter 12's learning-curve plot)."""
+    fig_learning([rows], path, title)
 
 
 def fig_paths(tr: dict, delay_s: float, path, title: str):
