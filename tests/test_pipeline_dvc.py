@@ -171,6 +171,23 @@ def test_smoke_report_judges_chapter_11(smoke_repo):
     assert (smoke_repo / "data" / "ch11" / "train" / "case_c_s0" / "weights.npz").exists()
 
 
+def test_smoke_report_judges_chapter_13(smoke_repo):
+    text = (smoke_repo / "thesis_tables.md").read_text()
+    for claim in ("C13.train", "C13.weld", "C13.replay"):
+        line = next(l for l in text.splitlines() if l.startswith(f"| {claim} |"))
+        assert "not yet run" not in line, line
+    for number in ("13_7", "13_8", "13_9"):
+        assert (smoke_repo / "figures" / f"fig_{number}.png").stat().st_size > 1000, number
+    from selfconf.config import load_params
+    from selfconf.replay.bags import read_joint_states
+
+    p = load_params(smoke_repo / "params.yaml").ch13
+    replay = smoke_repo / "data" / "ch13" / "replay"
+    t, q = read_joint_states(replay / "real", p.replay.real_topic)  # the emulator's side, over TCP
+    tv, qv = read_joint_states(replay / "virtual", p.replay.virtual_topic)
+    assert len(tv) == p.weld.n_steps + 1 and len(t) > len(tv) and q.shape[1] == 6
+
+
 def test_bad_params_stop_before_any_output(tmp_path):
     params = smoke_params_dict()
     params["ch5"]["comau"]["control"]["dec"]["K_P"][1] = -1.0
