@@ -10,8 +10,9 @@ What it measures, in one run on one core:
 * the planning study of :mod:`selfconf.planning.study` (``ch11.planning_problems`` problems): wall
   time of each SBL query with the obstacle in the validity checker and without it;
 * per control step in Case C's scene: the APF torque law over the 10 physics steps of a control step
-  (:func:`selfconf.planning.apf.APF.torque` only) against one forward pass of the Case C policy
-  (batch 1), both on the same states;
+  (:func:`selfconf.planning.apf.APF.torque` only) against the Case C policy's action mu(x) on the
+  same states: its network's forward pass (batch 1, ``torch.no_grad``), and SB3's ``predict``
+  (with its input conversion overhead);
 * evaluation throughput: control steps per second of one episode run alone against
   ``ch11.protocol.batch`` episodes side by side (:func:`selfconf.planning.protocol.run_episodes`),
   end-to-end and hybrid, and the full protocol's time at that rate on the cores of this machine.
@@ -44,19 +45,23 @@ RESULTS = ROOT / "benchmarks" / "results" / "ch11_time.json"
 
 def apf_vs_drl(p, steps: int = 120) -> dict:
     import mujoco
+    import torch
 
     from selfconf.envs import multi_obstacle as mo
     from selfconf.planning import apf, cases, scenarios
+    from selfconf.rl.training import WEIGHTS, load_weights, make_naf
     from selfconf.robots import comau_smart3 as robot
 
+    torch.set_num_threads(1)
     name = cases.two_obstacle_scenario(p)
-    predict = scenarios.load_policy(p, name)
     env = scenarios.make_env(p, name, p.ch11.apf.seed_offset, random_init=False)
+    model = load_weights(make_naf(p.ch9.naf, env, p.ch11.policy_seed), scenarios.run_paths(p, name).train / WEIGHTS)
+    net = model.policy.q_net
     obs, _ = env.reset(seed=p.ch11.apf.seed_offset)
     law = apf.APF(env.dm_env.physics.model.ptr, p.ch11.apf, (robot.OBSTACLE_GEOM, mo.OBSTACLE2_GEOM))
     m, d = env.dm_env.physics.model.ptr, env.dm_env.physics.data.ptr
     n_sub = int(round(p.ch9.env.control_dt / p.ch9.env.physics_dt))
-    t_apf, t_drl = [], []
+    t_apf, t_net, t_predict = [], [], []
     for _ in range(steps):
         target = env.dm_env.physics.target_position().copy()
         mujoco.mj_step1(m, d)
@@ -64,12 +69,18 @@ def apf_vs_drl(p, steps: int = 120) -> dict:
         for _ in range(n_sub):
             law.torque(d, target)
         t_apf.append(time.perf_counter() - t0)
+        x = torch.as_tensor(obs[None], dtype=torch.float32)
         t0 = time.perf_counter()
-        action = predict(obs[None].astype(np.float32))[0]
-        t_drl.append(time.perf_counter() - t0)
+        with torch.no_grad():
+            net.greedy_action(x)
+        t_net.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        action = model.predict(obs[None], deterministic=True)[0][0]
+        t_predict.append(time.perf_counter() - t0)
         obs, *_ = env.step(action)
-    a, b = float(np.median(t_apf)), float(np.median(t_drl))
-    return {"apf_step_s": a, "drl_step_s": b, "ratio_apf_drl": a / b, "apf_steps": steps}
+    a, b, c = (float(np.median(t)) for t in (t_apf, t_net, t_predict))
+    return {"apf_step_s": a, "drl_step_s": b, "drl_predict_s": c, "ratio_apf_drl": a / b,
+            "ratio_apf_predict": a / c, "apf_steps": steps}
 
 
 def throughput(p) -> dict:
@@ -113,14 +124,15 @@ def main(argv=None) -> int:
     res.update({"with_mean_s": float(w), "without_mean_s": float(wo), "ratio_plan": float(w / wo)})
     res["apf"] = apf_vs_drl(p)
     a = res["apf"]
-    print(f"APF {1e3 * a['apf_step_s']:.3f} ms per control step vs DRL {1e3 * a['drl_step_s']:.3f} ms: "
-          f"ratio {a['ratio_apf_drl']:.1f}")
+    print(f"APF {1e3 * a['apf_step_s']:.3f} ms per control step vs the DRL policy's forward pass "
+          f"{1e3 * a['drl_step_s']:.3f} ms (ratio {a['ratio_apf_drl']:.1f}); through SB3's predict "
+          f"{1e3 * a['drl_predict_s']:.3f} ms (ratio {a['ratio_apf_predict']:.1f})")
     res["throughput"] = tp = throughput(p)
     for s in ("e2e", "hybrid"):
         print(f"evaluation {s}: single {tp[s]['single_steps_per_s']:.0f} steps/s, batch of {tp['batch']} "
               f"{tp[s]['batched_steps_per_s']:.0f} steps/s (ratio {tp[s]['ratio']:.2f})")
-    print(f"full protocol ({tp['protocol_steps']:,} steps, both strategies): "
-          f"{tp['protocol_hours_all_cores']:.2f} h on {os.cpu_count()} cores")
+    print(f"full protocol ({tp['protocol_steps']:,} steps per strategy, two strategies): "
+          f"{tp['protocol_hours_all_cores']:.2f} h on {os.cpu_count()} cores at these rates")
     write_json(RESULTS, res)
     return 0
 

@@ -43,7 +43,7 @@ def _ch11(tmp_path, scen, weld=None, apf=None, bench=None):
     write_json(root / "ch11.json", m)
     b = bench or {"with_s": [0.4] * 3, "without_s": [0.01] * 3, "with_solved": [True] * 3, "without_solved": [True] * 3,
                   "without_collides": [True, False, True], "with_mean_s": 0.4, "without_mean_s": 0.01, "ratio_plan": 40.0,
-                  "apf": {"apf_step_s": 1e-3, "drl_step_s": 3e-5, "ratio_apf_drl": 33.0}}
+                  "apf": {"apf_step_s": 1e-3, "drl_step_s": 3e-5, "drl_predict_s": 2e-4, "ratio_apf_drl": 33.0}}
     write_json(tmp_path / "benchmarks" / "results" / "ch11_time.json", b)
     return Metrics(root)
 
@@ -82,7 +82,7 @@ def test_c11_weld_apf_plan_failures(tmp_path):
            "drl_i_f": np.zeros(2), "drl_i_t": np.ones(2), "drl_min_d_obstacle": np.zeros(2)}
     bench = {"with_s": [0.02], "without_s": [0.01], "with_solved": [True], "without_solved": [True],
              "without_collides": [False], "with_mean_s": 0.02, "without_mean_s": 0.01, "ratio_plan": 2.0,
-             "apf": {"apf_step_s": 1e-3, "drl_step_s": 5e-4, "ratio_apf_drl": 2.0}}
+             "apf": {"apf_step_s": 1e-3, "drl_step_s": 5e-4, "drl_predict_s": 6e-4, "ratio_apf_drl": 2.0}}
     m = _ch11(tmp_path, {"A": _runs(GOOD, GOOD)}, weld, apf, bench)
     assert evaluate(SPECS["C11.weld"], m).verdict == "not reproduced"
     r = evaluate(SPECS["C11.apf"], m)

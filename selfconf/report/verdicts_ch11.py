@@ -108,7 +108,7 @@ def c11_apf(metrics: Metrics, spec: dict) -> ClaimResult:
               (f"compute ratio APF / DRL {t['ratio_apf_drl']:.1f} >= {FAR:g}", t["ratio_apf_drl"] >= FAR)]
     shown = (f"APF i_f {a['apf']['i_f']:.2f}%, i_t {fmt(a['apf']['i_t'])} m; DRL i_f {a['drl']['i_f']:.2f}%, "
              f"i_t {fmt(a['drl']['i_t'])} m ({a['n_runs']} runs); per control step APF {1e3 * t['apf_step_s']:.3f} ms, "
-             f"DRL {1e3 * t['drl_step_s']:.3f} ms")
+             f"DRL {1e3 * t['drl_step_s']:.3f} ms (forward pass; {1e3 * t['drl_predict_s']:.3f} ms through SB3's predict)")
     return checks_result(checks, shown)
 
 
