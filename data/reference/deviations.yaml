@@ -277,3 +277,28 @@
   thesis: "Mean of 100 simulations with random obstacle and target positions: 0.424 s with the obstacle, 0.008 s without."
   choice: "100 problems (random static sphere in Case 6's area, random target on the line, random start; start and IK goal clear of the sphere), each planned with MuJoCo distance checks per state and without the obstacle; wall times from benchmarks/bench_hybrid.py (never hashed), so the figure comes from benchmarks/results/ch11_time.json."
   params: [ch11.planning_problems, ch11.planning_seed]
+- id: D13.1
+  topic: The Epson VT6 model and its training (Secs 13.1.1-13.1.3, Figure 13.7)
+  thesis: "A V-Rep replica from the original CAD file and data-sheet dynamics; Table 13.1's ranges, speeds and torques; a spherical obstacle moving freely in two directions; 550 training episodes."
+  choice: "A MuJoCo MJCF from the public DH table of the VT6-A901S (d1 0.412, a1 0.100, a2 0.420, d4 0.400, d6 0.080 m; joint signs ours, so that j3's 190 deg turn the forearm up), Table 13.1's limits, masses summing to the 40 kg data-sheet weight and capsule radii ours, a 0.12 m tool and a 0.35 m pedestal; Chapter 9's velocity loop. The scene is Chapter 9's scaled to the VT6's reach (x0.63: line 1.4 x 0.25 m, sphere of 0.13 m), the task Case 6's (random target, the sphere at random in a plane, its area scaled); Chapter 9's NAF, reward and 360-step episodes, seed 0."
+  params: [ch13.case, ch13.episodes, ch13.seed]
+- id: D13.2
+  topic: The controller (Epson RC+ on the RC700, the real VT6)
+  thesis: "Epson RC+ receives the virtual joint configuration as a string over TCP/IP, decodes it and runs the motion command; trapezoidal velocity profiles, continuous path (Figure 13.4); the real VT6 executes it."
+  choice: "A controller emulator (selfconf/replay): an asyncio TCP server taking a SPEL+-style subset (Go/Move JA/P, J streaming strings, CP, Speed/Accel, SpeedS/AccelS, Till, Where, EStop/Reset, Wait) and moving an emulated VT6 at 250 Hz with synchronised trapezoidal profiles, continuous-path blending (the next profile starts when the current one starts decelerating), Table 13.1's limits and an e-stop; joint accelerations 5/s x the speed limits (ours); the bridge sets Speed 50 and Accel 50. No real robot here: the 'real' side is the emulator's; ch13.replay.real_bag takes a real recording instead."
+  params: [ch13.bridge]
+- id: D13.3
+  topic: The bridge and the recordings (Sec 13.2.1)
+  thesis: "One thread runs the control algorithm on the virtual robot; another samples the virtual joint configuration and sends it to Epson RC+; real time."
+  choice: "The same two threads (selfconf/replay/bridge.py); one sample per control step (20 Hz); the pipeline runs them in lock step (the emulator's clock advances by 'Wait 0.05' after each sample) so that the replay repeats byte for byte; clock: wall runs both in real time. No link latency is modelled (latency_steps 0). Both sides are ROS 2 bags (sensor_msgs/JointState; the virtual end effector, target and obstacle as geometry_msgs/PointStamped); virtual joint angles within 1 deg outside Table 13.1 (MuJoCo's soft limits) are clipped before streaming."
+  params: [ch13.bridge, ch13.replay]
+- id: D13.4
+  topic: The spot-welding experiment on the VT6 (Sec 13.2)
+  thesis: "The spot-welding example of Sec 11.4.2 with the hybrid algorithm of Chapter 11."
+  choice: "One run of 900 steps from home: 8 weld points on a 0.08 m circle about the line's centre, reached at d_t <= 0.03 m; the one sphere of the VT6 scene; Algorithm 3 with Chapter 11's planner and hold-off and epsilon = 0.10 m (Sec 11.4's 0.16 m scaled with the scene)."
+  params: [ch13.weld, ch13.epsilon]
+- id: D13.5
+  topic: Measuring the delay and the fidelity (Sec 13.2.2)
+  thesis: "The real end-effector path reproduces the virtual one with a delay of about 0.5 s (Figure 13.8); how it was measured is not said."
+  choice: "Both paths from their joint states through the same kinematics; the delay is the lag maximising the normalised cross-correlation of the end-effector velocities (100 Hz grid, 0.1 s smoothing, parabolic refinement); the tracking error is the RMS of |p_real(t) - p_virtual(t - delay)|, also given without alignment."
+  params: [ch13.replay]
