@@ -118,7 +118,7 @@ def c11_plan(metrics: Metrics, spec: dict) -> ClaimResult:
     b = _bench(metrics)
     ratio = b["ratio_plan"]
     shown = (f"with the obstacle {b['with_mean_s']:.4f} s, without {b['without_mean_s']:.4f} s (mean of "
-             f"{len(b['with_s'])}); ratio {ratio:.0f}; solved {sum(b['with_solved'])} / {sum(b['without_solved'])}; "
+             f"{len(b['with_s'])}); ratio {ratio:.1f}; solved {sum(b['with_solved'])} / {sum(b['without_solved'])}; "
              f"{sum(b['without_collides'])} paths planned without the obstacle cross it")
     ok = ratio >= FAR
     return ClaimResult(shown, "reproduced" if ok else "not reproduced",
