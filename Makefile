@@ -19,8 +19,8 @@ $(STAMP): requirements.lock pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements.lock
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps -e .
-	# ompl 1.7.0's wheel leaves second copies of libompl.so* at the site-packages root; loading
-	# them crashes the interpreter at exit (architecture.md). The bindings link ompl.libs/ instead.
+	@# ompl 1.7.0's wheel leaves second copies of libompl.so* at the site-packages root; loading
+	@# them crashes the interpreter at exit (architecture.md). The bindings link ompl.libs/ instead.
 	$(BIN)/python -c "from selfconf.planning.sbl import stray_libraries as s; [p.unlink() for p in s()]"
 	touch $(STAMP)
 
