@@ -71,6 +71,7 @@ def load_policy(p: Params, name: str) -> Callable[[np.ndarray], np.ndarray]:
     """
     import torch
 
+    from selfconf.rl.evaluation import model_predict
     from selfconf.rl.training import WEIGHTS, load_weights, make_naf
 
     torch.set_num_threads(1)
@@ -79,7 +80,7 @@ def load_policy(p: Params, name: str) -> Callable[[np.ndarray], np.ndarray]:
         stage = "ch11_train" if scenario(p, name).policy == "ch11" else "ch10_scalability"
         raise FileNotFoundError(f"scenario {name}: policy weights {path} not found (made by the {stage} stage)")
     model = load_weights(make_naf(p.ch9.naf, make_env(p, name, 0, random_init=False), p.ch11.policy_seed), path)
-    return lambda obs: model.predict(obs, deterministic=True)[0]
+    return model_predict(model)
 
 
 def train_case_c(p: Params, seed: int, *, progress: bool = True, stop_after: int | None = None) -> list[dict]:

@@ -61,6 +61,7 @@ def load_policy(p: Params) -> Callable[[np.ndarray], np.ndarray]:
     """The trained VT6 policy mu(x), batch in, batch out; a clear error if it is not trained."""
     import torch
 
+    from selfconf.rl.evaluation import model_predict
     from selfconf.rl.training import WEIGHTS, load_weights, make_naf
 
     torch.set_num_threads(1)
@@ -68,4 +69,4 @@ def load_policy(p: Params) -> Callable[[np.ndarray], np.ndarray]:
     if not path.exists():
         raise FileNotFoundError(f"VT6 policy weights {path} not found (made by the ch13_train stage)")
     model = load_weights(make_naf(p.ch9.naf, make_env(p, 0), p.ch13.seed), path)
-    return lambda obs: model.predict(obs, deterministic=True)[0]
+    return model_predict(model)

@@ -100,7 +100,7 @@ import mujoco
 import numpy as np
 
 from selfconf.config import EnvCfg, SceneCfg, TaskCfg
-from selfconf.robots.comau_smart3 import VelocityLoop, line_centre, obstacle_path
+from selfconf.robots.comau_smart3 import VelocityLoop, line_centre, obstacle_path, reflected_inertia
 
 __all__ = [
     "JOINT_NAMES", "JOINT_RANGE_DEG", "JOINT_VMAX_DEG", "TORQUE_LIMIT", "DH", "TOOL_LENGTH",
@@ -509,17 +509,6 @@ def _xml(scene: SceneCfg, env: EnvCfg, kv: np.ndarray) -> str:
   </actuator>
 </mujoco>
 """
-
-
-def reflected_inertia(xml: str, qpos: np.ndarray | None = None) -> np.ndarray:
-    """Diagonal of the joint-space inertia matrix M(q) (armature included), kg m^2."""
-    model = mujoco.MjModel.from_xml_string(xml)
-    data = mujoco.MjData(model)
-    data.qpos[:] = home_qpos() if qpos is None else qpos
-    mujoco.mj_forward(model, data)
-    full = np.zeros((model.nv, model.nv))
-    mujoco.mj_fullM(model, data, full)
-    return np.diag(full).copy()
 
 
 @functools.lru_cache(maxsize=16)
