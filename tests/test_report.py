@@ -366,3 +366,50 @@ def test_claims_yaml_is_the_shared_copy():
     if not SHARED_CLAIMS.exists():
         pytest.skip(f"{SHARED_CLAIMS} is absent: nothing to compare data/reference/claims.yaml with")
     assert CLAIMS.read_bytes() == SHARED_CLAIMS.read_bytes()
+
+
+# The scale rule of claims.yaml for order claims that print thesis values (its header)
+
+
+def test_within_scale_factor_sign_zero_and_small_percentages():
+    from selfconf.report.claims import within_scale
+
+    assert within_scale("reward", -1e4, -1.9e4, 2.0) and within_scale("reward", -1e4, -0.51e4, 2.0)
+    assert not within_scale("reward", -1e4, -2.1e4, 2.0) and not within_scale("reward", -1e4, 1e4, 2.0)
+    assert not within_scale("reward", -1e4, None, 2.0) and not within_scale("reward", -1e4, float("nan"), 2.0)
+    assert within_scale("collisions", 0.0, 0.0, 2.0) and not within_scale("collisions", 0.0, 1.0, 2.0)
+    # a percentage below 5 %: within 1 percentage point passes even at a ratio of 4
+    assert within_scale("e2e.i_f_pct", 0.28, 1.2, 2.0) and not within_scale("e2e.i_f_pct", 0.28, 1.4, 2.0)
+    # ... but not a quantity that is not a percentage, nor a percentage of 5 or more
+    assert not within_scale("e2e.i_t_m", 0.28, 1.2, 2.0) and not within_scale("d_pct", 14.0, 5.0, 2.0)
+    assert within_scale("reward", -1e4, -2.9e4, 3.0)  # a claim's own scale_tol
+
+
+def test_order_claims_with_thesis_values_must_return_them(tmp_path):
+    from selfconf.report.claims import REGISTRY, ClaimResult
+
+    spec = {"id": "X.order", "kind": "order", "thesis": {"a": 1.0, "b": {"c": 2.0}}}
+    REGISTRY["X.order"] = lambda m, s: ClaimResult("shown", "reproduced", "order held")
+    try:
+        with pytest.raises(ValueError, match="X.order .*returns no reproduced values"):
+            evaluate(spec, Metrics(tmp_path))
+        REGISTRY["X.order"] = lambda m, s: ClaimResult("shown", "reproduced", "order held", {"a": 1.5, "b": {"c": 3.9}})
+        assert evaluate(spec, Metrics(tmp_path)).verdict == "reproduced"
+        REGISTRY["X.order"] = lambda m, s: ClaimResult("shown", "reproduced", "order held", {"a": 1.5})
+        r = evaluate(spec, Metrics(tmp_path))
+        assert r.verdict == "partly reproduced" and "b.c not measured" in r.why
+        REGISTRY["X.order"] = lambda m, s: ClaimResult("shown", "not reproduced", "order failed", {"a": 1.0, "b": {"c": 2.0}})
+        assert evaluate(spec, Metrics(tmp_path)).verdict == "not reproduced"  # the rule never raises a verdict
+    finally:
+        del REGISTRY["X.order"]
+
+
+def test_every_order_claim_printing_thesis_values_passes_the_scale_rule():
+    """The registered evaluators of such claims all return their values (else evaluate() raises):
+    judged on the committed metrics, as the report does."""
+    specs = {c["id"]: c for part in yaml.safe_load(CLAIMS.read_text()).values() if isinstance(part, list) for c in part}
+    metrics = Metrics(ROOT / "metrics")
+    for cid, spec in specs.items():
+        if spec["kind"] == "order" and "thesis" in spec:
+            r = evaluate(spec, metrics)
+            assert r.verdict == "not yet run" or "scale: " in r.why, cid

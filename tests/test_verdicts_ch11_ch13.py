@@ -74,6 +74,19 @@ def test_c11_cases_reproduced_and_not(tmp_path):
     assert evaluate(SPECS["C11.plan"], m).verdict == "reproduced"
 
 
+def test_c11_order_at_thesis_scale_only_is_reproduced(tmp_path):
+    # Case B as measured before the collision-avoidance work: the order holds (i_t lower, i_f
+    # comparable) but i_f is ~40x and i_t ~7x the thesis' values -> only partly reproduced.
+    far = {"B": _runs({"i_f": 9.2, "i_t": 1.15, "jitter": 0.02}, {"i_f": 13.4, "i_t": 0.60, "jitter": 0.01})}
+    r = evaluate(SPECS["C11.B"], _ch11(tmp_path, far))
+    assert r.verdict == "partly reproduced" and "failed" not in r.why
+    assert "scale: 0 of 4 printed values within a factor 2" in r.why
+    # the same order with the end-to-end i_f 0.9 pp from the thesis' 0.28%: a small percentage
+    # within 1 point counts as within, so only i_t decides
+    near = {"B": _runs({"i_f": 1.18, "i_t": 0.16, "jitter": 0.02}, {"i_f": 1.2, "i_t": 0.09, "jitter": 0.01})}
+    assert evaluate(SPECS["C11.B"], _ch11(tmp_path, near)).verdict == "reproduced"
+
+
 def test_c11_weld_apf_plan_failures(tmp_path):
     weld = {"weld_points": np.zeros((8, 3)), "hybrid_welds": np.array([8.0, 5.0]), "e2e_welds": np.zeros(2),
             "hybrid_collision_steps": np.array([0.0, 3.0]), "e2e_collision_steps": np.zeros(2),

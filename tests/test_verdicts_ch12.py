@@ -53,13 +53,29 @@ def test_train_metrics_average_the_last_50_episodes():
     assert train_metrics(rows)["final_reward"]["mean"] == pytest.approx(np.mean(range(50, 100)))
 
 
+def _holding_sets(scale=1.0):
+    """Experiment sets in the thesis' order; at scale 1 every printed value (means and stds of
+    Table 12.2, means of Table 12.3) lies within a factor 2 of the thesis'."""
+    def k(v):
+        return [scale * x for x in v]
+    set1 = _result("drl", (k([-1.5e4, -1.9e4]), k([-2.0e4, -2.5e4])), (k([-1.7e4, -2.1e4]), k([-2.3e4, -2.8e4])))
+    set2 = _result("mpc", (k([-3.5e4, -3.6e4]), k([-4.5e4, -4.6e4])), (k([-3.9e4, -4.0e4]), k([-5.0e4, -5.1e4])))
+    return set1, set2
+
+
 def test_verdicts_when_the_thesis_holds(tmp_path):
-    set1 = _result("drl", ([-1.7e4, -1.8e4], [-2.2e4, -2.3e4]), ([-1.9e4, -2.0e4], [-2.5e4, -2.6e4]))
-    set2 = _result("mpc", ([-3.5e4, -3.6e4], [-4.5e4, -4.6e4]), ([-3.9e4, -4.0e4], [-5.0e4, -5.1e4]))
-    metrics, _ = _metrics(tmp_path, set1, set2)
+    metrics, _ = _metrics(tmp_path, *_holding_sets())
     for cid in ("C12.train", "C12.test", "C12.2", "C12.3"):
         r = evaluate(SPECS[cid], metrics)
         assert r.verdict == "reproduced", (cid, r)
+
+
+def test_the_right_order_at_ten_times_the_cost_is_only_partly_reproduced(tmp_path):
+    metrics, _ = _metrics(tmp_path, *_holding_sets(scale=10.0))
+    for cid in ("C12.2", "C12.3"):
+        r = evaluate(SPECS[cid], metrics)
+        assert r.verdict == "partly reproduced", (cid, r)
+        assert "failed:" not in r.why and "scale: 0 of" in r.why, r.why
 
 
 def test_verdicts_when_it_does_not(tmp_path):

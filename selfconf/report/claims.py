@@ -24,6 +24,9 @@ class ClaimResult:
     reproduced: str
     verdict: str
     why: str
+    #: For an ``order`` claim that prints thesis values: the reproduced values, keyed as the claim's
+    #: ``thesis`` entry (missing keys count as not measured). :func:`evaluate` applies the scale rule.
+    values: dict | None = None
 
     def __post_init__(self) -> None:
         if self.verdict not in VERDICTS:
@@ -67,14 +70,89 @@ def claim(claim_id: str) -> Callable[[Evaluator], Evaluator]:
 
 
 def evaluate(spec: dict, metrics: Metrics) -> ClaimResult:
-    """Run the evaluator of one claim; missing metrics or evaluator -> ``not yet run``."""
+    """Run the evaluator of one claim; missing metrics or evaluator -> ``not yet run``.
+
+    An ``order`` claim that prints thesis values goes through :func:`apply_scale_rule`: its evaluator
+    must return the reproduced values (``ClaimResult.values``), or the claim cannot be judged.
+    """
     fn = REGISTRY.get(spec["id"])
     if fn is None:
         return NOT_YET_RUN
     try:
-        return fn(metrics, spec)
+        res = fn(metrics, spec)
     except MissingMetrics as exc:
         return ClaimResult("-", "not yet run", f"metrics file `{exc.args[0]}.json` not produced yet")
+    if spec.get("kind") == "order" and "thesis" in spec and res.verdict != "not yet run":
+        if res.values is None:
+            raise ValueError(f"the evaluator of order claim {spec['id']} ({fn.__name__}) returns no reproduced values "
+                             "for the thesis values it prints: the scale rule of claims.yaml cannot be applied")
+        res = apply_scale_rule(spec, res)
+    return res
+
+
+#: The scale rule of ``claims.yaml`` (its header, kind ``order``): "reproduced" needs every printed
+#: thesis value matched within a factor ``scale_tol`` (this default where the claim gives none) ...
+SCALE_TOL_DEFAULT = 2.0
+#: ... and a percentage whose thesis value is below this many percent also counts as within when it
+#: is at most :data:`SMALL_PCT_SLACK_PP` percentage points away.
+SMALL_PCT = 5.0
+SMALL_PCT_SLACK_PP = 1.0
+
+
+def flatten(tree: dict, prefix: str = "") -> dict[str, object]:
+    """Nested dicts (and lists) -> ``{"a.b.0": leaf}``."""
+    out: dict[str, object] = {}
+    items = tree.items() if isinstance(tree, dict) else enumerate(tree)
+    for k, v in items:
+        key = f"{prefix}{k}"
+        if isinstance(v, (dict, list, tuple)):
+            out.update(flatten(v, key + "."))
+        else:
+            out[key] = v
+    return out
+
+
+def within_scale(key: str, thesis: float, got: float | None, factor: float) -> bool:
+    """The claims.yaml scale test of one printed value: same sign and a ratio in [1/factor, factor];
+    a thesis value of 0 needs exactly 0; a ``*_pct`` key whose thesis value is below
+    :data:`SMALL_PCT` % also passes within :data:`SMALL_PCT_SLACK_PP` points."""
+    if got is None or got != got:  # not measured, or NaN
+        return False
+    if key.rsplit(".", 1)[-1].endswith("_pct") and abs(thesis) < SMALL_PCT and abs(got - thesis) <= SMALL_PCT_SLACK_PP:
+        return True
+    if thesis == 0:
+        return got == 0
+    ratio = got / thesis
+    return 1.0 / factor <= ratio <= factor
+
+
+def apply_scale_rule(spec: dict, res: ClaimResult) -> ClaimResult:
+    """An order claim with printed thesis values: the order alone is at most "partly reproduced";
+    "reproduced" also needs every printed value within its scale (:func:`within_scale`). The check
+    is written into ``why`` whatever the verdict."""
+    factor = float(spec.get("scale_tol", SCALE_TOL_DEFAULT))
+    thesis = {k: float(v) for k, v in flatten(spec["thesis"]).items()}
+    got = flatten(res.values)
+    unknown = sorted(set(got) - set(thesis))
+    if unknown:
+        raise ValueError(f"claim {spec['id']}: reproduced values {unknown} have no thesis value")
+    off = []
+    for key, t in thesis.items():
+        g = got.get(key)
+        if not within_scale(key, t, None if g is None else float(g), factor):
+            off.append(f"{key} {'not measured' if g is None else f'{float(g):.4g}'} vs {t:.4g}"
+                       + (f" (x{float(g) / t:.3g})" if g is not None and t != 0 else ""))
+    n = len(thesis)
+    if off:
+        note = (f"scale: {n - len(off)} of {n} printed values within a factor {factor:g} of the thesis"
+                f" (claims.yaml rule); off: {', '.join(off)}")
+    else:
+        note = f"scale: all {n} printed values within a factor {factor:g} of the thesis"
+    verdict = res.verdict
+    if off and verdict == "reproduced":
+        verdict = "partly reproduced"
+        note += "; so the order alone: partly reproduced"
+    return ClaimResult(res.reproduced, verdict, f"{res.why}; {note}", res.values)
 
 
 def rel_diff(reproduced: float, thesis: float) -> float:

@@ -47,7 +47,8 @@ def c10_1(metrics: Metrics, spec: dict) -> ClaimResult:
     why = res.why
     if spread:
         why += "; paired 95% intervals over seeds contain 0 (seed spread as large as the effect): " + ", ".join(spread)
-    return ClaimResult(res.reproduced, res.verdict, why)
+    values = {key: {mode: m[key]["mean"] for mode, m in modes.items()} for key in ("reward", "rms_dt_m")}
+    return ClaimResult(res.reproduced, res.verdict, why, values)
 
 
 @claim("C10.time")
@@ -80,12 +81,13 @@ def c10_2(metrics: Metrics, spec: dict) -> ClaimResult:
     t2 = metrics.get("ch10")["table_10_2"]
     if not t2["cases"]:
         return ClaimResult("-", "not yet run", f"no Table 10.2 case has all its runs yet ({', '.join(t2['not_run'])})")
-    checks, shown = [], []
+    checks, shown, values = [], [], {}
     for case, order in THESIS_ORDER.items():
         got = t2["cases"].get(case)
         if got is None:
             continue
         R = {m: got["modes"][m]["reward"]["mean"] for m in order if m in got["modes"]}
+        values[case] = R
         for a, b in zip(order, order[1:]):
             if a in R and b in R:
                 checks.append((f"{case} {a} > {b}", R[a] > R[b]))
@@ -98,7 +100,7 @@ def c10_2(metrics: Metrics, spec: dict) -> ClaimResult:
     if spread:
         why += "; paired 95% intervals over seeds contain 0 (seed spread as large as the effect): " + ", ".join(spread)
     verdict = res.verdict if not t2["not_run"] or res.verdict != "reproduced" else "partly reproduced"
-    return ClaimResult(res.reproduced, verdict, why)
+    return ClaimResult(res.reproduced, verdict, why, values)
 
 
 def table_10_2(thesis: dict, ch10: dict) -> list[str]:

@@ -13,6 +13,7 @@ direction; "comparable" i_f = the hybrid's within ``COMPARABLE`` x the end-to-en
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 from selfconf.report.claims import ClaimResult, Metrics, MissingMetrics, checks_result, claim, fmt
@@ -60,7 +61,8 @@ def _scenario_claim(name: str):
     def evaluate(metrics: Metrics, spec: dict) -> ClaimResult:
         sc = _ch11(metrics)["scenarios"][name]
         checks, shown = scenario_checks(sc, name)
-        return checks_result(checks, shown)
+        values = {s: {"i_f_pct": sc[s]["i_f"], "i_t_m": sc[s]["i_t"]} for s in ("e2e", "hybrid")}
+        return replace(checks_result(checks, shown), values=values)
 
     evaluate.__name__ = f"c11_{name.lower()}"
     evaluate.__doc__ = f"Case {name}: the hybrid's i_t below end-to-end; i_f {IF_ORDER[name]}."

@@ -10,6 +10,7 @@ collision steps), ``table_12_3.set1`` / ``set2`` (per controller ``R_n`` / ``Rha
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 from selfconf.report.claims import ClaimResult, Metrics, MissingMetrics, checks_result, claim, fmt, rel_diff
@@ -73,7 +74,9 @@ def c12_2(metrics: Metrics, spec: dict) -> ClaimResult:
     shown = (f"DRL R_n {fmt(s['drl']['R_n']['mean'])}, MPC {fmt(s['mpc']['R_n']['mean'])} ({gain['R_n']:+.1f}%); "
              f"DRL R̂_n {fmt(s['drl']['Rhat_n']['mean'])}, MPC {fmt(s['mpc']['Rhat_n']['mean'])} ({gain['Rhat_n']:+.1f}%); "
              f"{s['runs']} runs; RMS(d_t) DRL {fmt(s['drl']['rms_dt']['mean'])} m, MPC {fmt(s['mpc']['rms_dt']['mean'])} m")
-    return checks_result([(n.strip(), ok) for n, ok in checks], shown)
+    values = {c: {k: s[c][k.removesuffix("_std")]["std" if k.endswith("_std") else "mean"]
+                  for k in ("R_n", "R_n_std", "Rhat_n", "Rhat_n_std")} for c in ("drl", "mpc")}
+    return replace(checks_result([(n.strip(), ok) for n, ok in checks], shown), values=values)
 
 
 @claim("C12.3")
@@ -90,7 +93,9 @@ def c12_3(metrics: Metrics, spec: dict) -> ClaimResult:
     for name, s in (("Set 1", s1), ("Set 2", s2)):
         shown.append(f"{name}: DRL {fmt(s['drl']['R_n']['mean'])} / {fmt(s['drl']['Rhat_n']['mean'])}, "
                      f"MPC {fmt(s['mpc']['R_n']['mean'])} / {fmt(s['mpc']['Rhat_n']['mean'])} (R_n / R̂_n)")
-    return checks_result(checks, "; ".join(shown))
+    values = {name: {c: {k: s[c][k]["mean"] for k in ("R_n", "Rhat_n")} for c in ("drl", "mpc")}
+              for name, s in (("set1", s1), ("set2", s2))}
+    return replace(checks_result(checks, "; ".join(shown)), values=values)
 
 
 @claim("C12.time")

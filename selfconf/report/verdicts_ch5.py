@@ -95,7 +95,8 @@ def c5_5(metrics: Metrics, spec: dict) -> ClaimResult:
                 "model's centralized perturbation (friction-replica error D5.8 plus inertial coupling) is largest, "
                 "so its eta_2 RMS exceeds the centralized-only average. A lower switched eta_2, as in the thesis, "
                 "needs a model error largest at low speed; the thesis does not say what its n_hat omits")
-    return ClaimResult(shown, verdict, why)
+    return ClaimResult(shown, verdict, why,
+                       {"mean_improvement_vs_dec_pct": m1, "mean_improvement_vs_cen_pct": m2})
 
 
 @claim("C5.6")

@@ -109,7 +109,8 @@ def c9_2(metrics: Metrics, spec: dict) -> ClaimResult:
         f"{c} R {pct(rel_diff(R[c], float(thesis['reward'][c])))} RMS {pct(rel_diff(D[c], float(thesis['rms_dt_m'][c])))}"
         for c in CASES)
     res = checks_result(checks, "; ".join(f"{c}: R {fmt(R[c])}, RMS {fmt(D[c])} m" for c in CASES))
-    return ClaimResult(res.reproduced, res.verdict, res.why + f"; vs thesis: {diffs}")
+    return ClaimResult(res.reproduced, res.verdict, res.why + f"; vs thesis: {diffs}",
+                       {"reward": R, "rms_dt_m": D, "collisions": coll})
 
 
 @claim("C9.8")
