@@ -374,6 +374,72 @@ stages:
       - ${figures_dir}/fig_9_9.png:
           cache: false
 
+  # The ablation of why the Chapter 9 agent collides (params.yaml ch9_ablation): ch9's training and
+  # tests per (variant, case, seed). Weights, training logs and test results are git-tracked;
+  # SB3's model.zip and replay buffer are written beside them but not tracked.
+  ch9_ablation:
+    matrix:
+      variant: ${ch9_ablation.variants}
+      case: ${ch9_ablation.cases}
+      seed: ${ch9_ablation.seeds}
+    cmd: python pipeline/ch9_ablation.py --variant ${item.variant} --case ${item.case} --seed ${item.seed}
+    deps:
+      - pipeline/ch9_ablation.py
+      - selfconf/rl/ablation.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/training.py
+      - selfconf/rl/evaluation.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/robots/comau_smart3.py
+      - selfconf/config.py
+      - selfconf/io.py
+    params:
+      - ch9.episodes
+      - ch9.reward
+      - ch9.scene
+      - ch9.env
+      - ch9.naf
+      - ch9.eval.n_sims
+      - ch9.eval.seed_offset
+      - ch9.cases.${item.case}
+      - ch9_ablation.variants.${item.variant}
+    outs:
+      - ${data_dir}/ch9_ablation/${item.variant}/train/${item.case}_s${item.seed}:
+          cache: false
+      - ${data_dir}/ch9_ablation/${item.variant}/eval/${item.case}_s${item.seed}.json:
+          cache: false
+      - ${data_dir}/ch9_ablation/${item.variant}/eval/${item.case}_s${item.seed}.npz:
+          cache: false
+
+  ch9_ablation_summary:
+    cmd: python pipeline/ch9_ablation_summary.py
+    deps:
+      - pipeline/ch9_ablation_summary.py
+      - ${data_dir}/ch9_ablation
+      - selfconf/report/ablation_ch9.py
+      - selfconf/report/stats.py
+      - selfconf/report/plotting.py
+      - selfconf/rl/ablation.py
+      - selfconf/config.py
+      - selfconf/io.py
+    params:
+      - ch9_ablation
+      - ch9.episodes
+      - ch9.eval.converged_after
+      - ch9.eval.n_sims
+    metrics:
+      - ${metrics_dir}/ch9_ablation.json:
+          cache: false
+    outs:
+      - ${figures_dir}/fig_9_ablation.png:
+          cache: false
+
   ch9_render:
     cmd: python pipeline/ch9_render.py --case ${ch9.checkpoint_case} --seed ${ch9.seeds[0]}
     deps:
@@ -904,6 +970,7 @@ stages:
       - ${metrics_dir}/ch5_sensitivity.json
       - ${metrics_dir}/ch6.json
       - ${metrics_dir}/ch9.json
+      - ${metrics_dir}/ch9_ablation.json
       - ${metrics_dir}/ch10.json
       - ${metrics_dir}/ch11.json
       - ${metrics_dir}/ch12.json

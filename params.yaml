@@ -142,7 +142,9 @@ ch9:                       # Chapter 9: end-to-end collision avoidance with NAF 
     path_x: 0.55
     path_z: 1.05
     obstacle_motion: {p_reverse: 0.02, p_stop: 0.01, stop_steps: [5, 30]}   # ours
-  env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 190.0}   # velocity_gain ours (< 1/physics_dt)
+    obstacle_contacts: false   # the sphere respondable (pushes the arm): D9.13
+  env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 190.0,   # velocity_gain ours (< 1/physics_dt)
+        action_bound: speed_limits}   # qdot* bound, rad/s: speed_limits or a number (per joint: a list); D9.11
   naf:
     learning_rate: 1.0e-3
     gamma: 0.99
@@ -167,6 +169,17 @@ ch9:                       # Chapter 9: end-to-end collision avoidance with NAF 
     case4: {target: random, obstacle: random}
     case2_random_init: {target: fixed,  obstacle: random, random_init: true}
     case4_random_init: {target: random, obstacle: random, random_init: true}
+
+ch9_ablation:              # Why Chapter 9's agents collide: ch9 with some keys replaced, Case 1 and 4 at ch9's budget
+  cases: [case1, case4]
+  seeds: [0, 1, 2]
+  window: 25               # ours: moving average (episodes) for the best and the late training reward
+  chosen: today            # the setup the later chapters take (see thesis_tables.md, Chapter 9 ablation)
+  variants:                # each a nested mapping of ch9 keys (D9.11-D9.13)
+    today: {}                                                  # as params.yaml's ch9
+    bound: {env: {action_bound: 1.0}}                          # qdot* within +-1 rad/s (D9.11)
+    bound_height: {env: {action_bound: 1.0}, scene: {path_z: 0.875}}   # + the path at the target's height (D9.12)
+    bound_height_contacts: {env: {action_bound: 1.0}, scene: {path_z: 0.875, obstacle_contacts: true}}   # + a respondable sphere (D9.13)
 
 ch10:                      # Chapter 10: transfer learning; training settings are ch9's
   seeds: [0, 1, 2]         # source run case3_s<seed> -> target seed <seed>
@@ -218,7 +231,8 @@ ch12:                      # Chapter 12: UR5 teleoperation, NAF (Table 12.1) aga
   seeds: [0, 1]            # ours: two trainings (the thesis shows one); the experiments use eval.experiment_seed
   resume_every: 50
   reward: {c1: 1000.0, c2: 200.0, c3: 60.0, delta: 0.1, p: 8.0, d_ref: 0.1, k_r: 2.0}   # Table 12.1 (k_r: Eq 9.10)
-  env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 190.0}     # Table 12.1, Sec 12.2.1
+  env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 190.0,     # Table 12.1, Sec 12.2.1
+        action_bound: speed_limits}   # D9.11
   naf: {buffer_size: 252000}   # a whole training (700 x 360); the rest as Chapter 9
   scene:                   # ours (Figures 12.1-12.2 give no sizes): robot frame, z up, operator at +y
     pedestal_height: 0.25

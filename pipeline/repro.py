@@ -24,7 +24,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 #: Matrix stages whose members are independent of each other, in dependency order.
-PARALLEL_GROUPS = ("ch6_train", "ch6_eval", "ch9_train", "ch9_eval", "ch10_transfer", "ch10_ex_novo",
+PARALLEL_GROUPS = ("ch6_train", "ch6_eval", "ch9_train", "ch9_eval", "ch9_ablation", "ch10_transfer", "ch10_ex_novo",
                    "ch10_scalability", "ch11_eval", "ch12_train", "ch12_test")
 LOG_DIR = Path("data/logs")
 COMMIT_TRIES = 12

@@ -15,6 +15,7 @@ allowed, before any stage writes output::
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -348,6 +349,9 @@ class SceneCfg(Strict):
     path_x: PosFloat = 0.55  #: obstacle path, distance from the base along x, m (ours)
     path_z: PosFloat = 1.05  #: obstacle path height, m (ours)
     obstacle_motion: ObstacleMotionCfg = ObstacleMotionCfg()
+    #: The sphere collidable by the arm (V-Rep's "respondable", Sec 9.3): MuJoCo contacts between
+    #: the obstacle and the arm's links, so the kinematic sphere pushes the arm (ours: D9.12).
+    obstacle_contacts: bool = False
 
 
 class TaskCfg(Strict):
@@ -386,6 +390,10 @@ class EnvCfg(Strict):
     #: velocity_gain * physics_dt < 1, else a torque-saturated physics step overshoots the
     #: reference and the loop chatters between the torque limits.
     velocity_gain: PosFloat = 190.0
+    #: Bound on the action qdot* (9.5), rad/s: ``speed_limits`` (each joint's maximum speed), one
+    #: value for every joint, or one per joint; a joint's bound is never above its speed limit. The
+    #: policy's tanh output spans [-bound, bound] (the thesis gives no bound on qdot*: D9.11).
+    action_bound: Literal["speed_limits"] | PosFloat | tuple[PosFloat, ...] = "speed_limits"
 
     @model_validator(mode="after")
     def _substeps(self) -> "EnvCfg":
@@ -445,6 +453,55 @@ class Ch9Cfg(Strict):
             raise ValueError(f"checkpoint_case={self.checkpoint_case!r} is not one of the cases {sorted(self.cases)}")
         if len(set(self.seeds)) != len(self.seeds):
             raise ValueError(f"seeds must be distinct (got {list(self.seeds)})")
+        return self
+
+
+def merge_overrides(base: dict, overrides: dict, where: str) -> dict:
+    """``base`` with the keys of ``overrides`` replaced, key by key into nested mappings; a key
+    ``base`` does not have is an error naming its path (``where`` + the key)."""
+    out = dict(base)
+    for key, value in overrides.items():
+        path = f"{where}.{key}"
+        if key not in base:
+            raise ValueError(f"{path}: no such key to override (has {sorted(base)})")
+        if isinstance(value, dict) and isinstance(base[key], dict):
+            out[key] = merge_overrides(base[key], value, path)
+        else:
+            out[key] = value
+    return out
+
+
+def ch9_variant(ch9: Ch9Cfg, overrides: dict, where: str = "overrides") -> Ch9Cfg:
+    """``ch9`` with ``overrides`` (a nested mapping of ch9 keys) applied and validated again."""
+    merged = merge_overrides(ch9.model_dump(), overrides, where)
+    try:
+        return Ch9Cfg.model_validate(merged)
+    except ValidationError as exc:
+        raise ValueError(_format_errors(exc, where)) from None
+
+
+class Ch9AblationCfg(Strict):
+    """The ablation of why Chapter 9's agents collide: each variant is ``ch9`` with some keys
+    replaced (``variants.<name>``: a nested mapping of ch9 keys), trained on ``cases`` x ``seeds``
+    at ch9's budget and tested as Chapter 9's runs."""
+
+    cases: tuple[str, ...]
+    seeds: tuple[Annotated[int, Field(ge=0)], ...]
+    variants: dict[str, dict[str, Any]]
+    #: Episodes of the moving average whose maximum is the 'best' and whose last value is the
+    #: 'late' reward of a training (late - best < 0: the curve fell after its best).
+    window: PosInt
+    #: The variant that is ch9 itself (its overrides change nothing): the setup every later
+    #: chapter trains with; thesis_tables.md says whether the ablation supports it.
+    chosen: str
+
+    @model_validator(mode="after")
+    def _chosen(self) -> "Ch9AblationCfg":
+        if self.chosen not in self.variants:
+            raise ValueError(f"chosen={self.chosen!r} is not one of the variants {sorted(self.variants)}")
+        bad = [v for v in self.variants if not re.fullmatch(r"[a-z0-9_]+", v)]
+        if bad:
+            raise ValueError(f"variant names {bad} must be lower-case letters, digits and '_' (they name folders)")
         return self
 
 
@@ -907,6 +964,7 @@ class Params(Strict):
     ch5: Ch5Cfg
     ch6: Ch6Cfg = Ch6Cfg()
     ch9: Ch9Cfg
+    ch9_ablation: Ch9AblationCfg | None = None
     ch10: Ch10Cfg = Ch10Cfg()
     ch12: Ch12Cfg = Ch12Cfg()
     ch11: Ch11Cfg = Ch11Cfg()
@@ -935,6 +993,17 @@ class Params(Strict):
             if sc.policy != "ch11" and not sc.policy.startswith(f"{sc.case}_from_"):
                 raise ValueError(f"ch11.scenarios.{name}.policy {sc.policy!r} must be a Chapter 10 run of "
                                  f"{sc.case} ('{sc.case}_from_<source>_<mode>') or 'ch11'")
+        ab = self.ch9_ablation
+        if ab is not None:
+            unknown = [c for c in ab.cases if c not in self.ch9.cases]
+            if unknown:
+                raise ValueError(f"ch9_ablation.cases {unknown} are not ch9.cases {sorted(self.ch9.cases)}")
+            for name, over in ab.variants.items():
+                ch9_variant(self.ch9, over, f"ch9_ablation.variants.{name}")
+            if ch9_variant(self.ch9, ab.variants[ab.chosen]) != self.ch9:
+                raise ValueError(f"ch9_ablation.chosen = {ab.chosen!r} is not params.yaml's ch9: its overrides "
+                                 f"{ab.variants[ab.chosen]} change ch9, which every later chapter trains with; "
+                                 "write the chosen setup into ch9 (and the others' overrides relative to it)")
         if self.ch13.case not in self.ch10.cases:
             raise ValueError(f"ch13.case {self.ch13.case!r} is not one of ch10.cases {sorted(self.ch10.cases)}")
         missing = [s for s in self.ch10.seeds if s not in self.ch9.seeds]

@@ -202,7 +202,7 @@ def test_out_of_spec_action_raises(bad, joint):
     value, i = bad
     a = np.zeros(6)
     a[i] = value * VMAX[i] if np.isfinite(value) else value
-    with pytest.raises(ValueError, match=rf"joint {joint}.*velocity limit"):
+    with pytest.raises(ValueError, match=rf"joint {joint}.*action bound"):
         env.step(a)
     with pytest.raises(ValueError, match="shape"):
         env.step(np.zeros(5))

@@ -143,7 +143,7 @@ def test_box_and_table_both_count_as_collisions():
 def test_bad_actions_and_references_are_rejected():
     env = _env(_ref())
     env.reset()
-    with pytest.raises(ValueError, match="wrist_2.*velocity limit"):
+    with pytest.raises(ValueError, match="wrist_2.*action bound"):
         env.step(np.array([0, 0, 0, 0, 4.0, 0]))
     with pytest.raises(ValueError, match="shape"):
         env.step(np.zeros(5))

@@ -177,6 +177,26 @@
   thesis: "V-Rep screenshots."
   choice: "Offscreen EGL renders of the first test simulation of the Case 4 seed-0 policy at 0, 3, ..., 15 s; where EGL is unavailable the figure says so."
   params: []
+- id: D9.11
+  topic: The bound on the action qdot* (Sec 9.2.2, Eq 9.5)
+  thesis: "The action is the vector of joint-velocity references qdot*; no bound on it is given (a TensorFlow NAF feeds its tanh mu, in [-1, 1], to the simulator as it is)."
+  choice: "ch9.env.action_bound: 'speed_limits' maps mu's [-1, 1] to each joint's maximum speed (2.0-7.5 rad/s on the Comau); a number (or one per joint) bounds qdot* there instead, never above a joint's speed. ch9_ablation compares +-1 rad/s (mu read as rad/s) with the speed limits. The same key bounds the UR5 (ch12.env) and the VT6 (which takes ch9.env), each capped by its own speeds."
+  params: [ch9.env.action_bound, ch12.env.action_bound]
+- id: D9.12
+  topic: Height of the obstacle's path (Secs 9.2.3, 9.3, 10.2)
+  thesis: "The planar section is 'at the same height of the target and the trajectory of the obstacle' (Sec 9.2.3); Sec 10.2 places the sphere on 'the same plane where the target is placed'; the line is at 0.875 m."
+  choice: "ch9.scene.path_z (1.05 m, D9.4, puts the target pose 0.20 m inside the sphere's sweep); ch9_ablation tests the path at the line's height, 0.875 m, the reading of Secs 9.2.3 and 10.2."
+  params: [ch9.scene.path_z]
+- id: D9.13
+  topic: A respondable obstacle (Sec 9.3)
+  thesis: "The shape is responsible, hence collidable by the manipulator (i.e., the physics engine will handle the collision reaction)."
+  choice: "ch9.scene.obstacle_contacts: false keeps D9.3 (the arm passes through the sphere); true turns on MuJoCo contacts between the kinematic sphere and the arm's capsules only (no self-contacts), so the sphere pushes the arm; a collision is still d_O <= 0. ch9_ablation tests it."
+  params: [ch9.scene.obstacle_contacts]
+- id: D9.14
+  topic: The Chapter 9 ablation and the setup it chooses
+  thesis: "One setup, no ablation; converged R is the mean after episode 300 and the tests use 'the trained agent'."
+  choice: "ch9_ablation trains each variant (ch9 with some keys replaced) on Cases 1 and 4 with seeds 0-2 at 550 episodes and tests the final policy (not an earlier checkpoint) on Chapter 9's 30 test scenes. The variant the ablation supports is computed: the fewest test simulations with a collision over both cases, ties to the lower mean RMS(d_t); ch9_ablation.chosen names the variant ch9 is (checked), and the report says whether the two agree."
+  params: [ch9_ablation]
 - id: D10.1
   topic: Transfer learning setup (Sec 10.1)
   thesis: "Model transfer loads the learned Q parameters (Algorithm 2, line 1); experience transfer initialises the replay buffer with the previous training's quadruplets (line 3); one training per variant."

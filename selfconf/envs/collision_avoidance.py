@@ -47,6 +47,7 @@ from dm_env import specs
 
 from selfconf.config import EnvCfg, RewardCfg, SceneCfg, TaskCfg
 from selfconf.envs import reward as reward_mod
+from selfconf.envs.actions import action_bound
 from selfconf.envs.seeding import SeededTask
 from selfconf.robots import comau_smart3 as robot
 
@@ -157,8 +158,7 @@ class CollisionAvoidance(SeededTask):
         self.cfg, self.scene, self.env, self.reward_cfg = task, scene, env, reward
         lim = robot.joint_limits()
         self._q_lo, self._q_hi = lim[:, 0].copy(), lim[:, 1].copy()
-        self._v_max = robot.velocity_limits()
-        self._v_lo = -self._v_max
+        self.set_speed_limits(robot.velocity_limits())
         self._path_lo, self._path_hi = -0.5 * scene.path_length, 0.5 * scene.path_length
         self._obstacle_step = scene.obstacle_speed * env.control_dt
         mot = scene.obstacle_motion
@@ -191,6 +191,12 @@ class CollisionAvoidance(SeededTask):
         self._reward = 0.0
         self.last_info: dict = {}
 
+
+    def set_speed_limits(self, speed_limits: np.ndarray) -> None:
+        """The arm's joint speeds; the action's bound is :func:`~selfconf.envs.actions.action_bound`
+        of them and ``EnvCfg.action_bound``."""
+        self._v_max = action_bound(speed_limits, self.env.action_bound)
+        self._v_lo = -self._v_max
 
     # -- spec -----------------------------------------------------------------------------------
     def action_spec(self, physics):
@@ -261,8 +267,8 @@ class CollisionAvoidance(SeededTask):
             for i, (v, hi) in enumerate(zip(a, self._v_max)):
                 if not (-hi <= v <= hi):
                     raise ValueError(
-                        f"action[{i}] = {v!r} rad/s for joint {robot.JOINT_NAMES[i]} is outside its "
-                        f"velocity limit [-{hi:.6g}, {hi:.6g}] rad/s (actions are never clipped)")
+                        f"action[{i}] = {float(v)!r} rad/s for joint {robot.JOINT_NAMES[i]} is outside its "
+                        f"action bound [-{hi:.6g}, {hi:.6g}] rad/s (actions are never clipped)")
 
     def _advance_target(self) -> None:
         """Conveyor target: one control step along the line (y), reflected at its ends."""

@@ -31,6 +31,7 @@ from dm_env import specs
 from selfconf.config import EnvCfg, RewardCfg, TeleopSceneCfg
 from selfconf.envs import collision_avoidance as ca
 from selfconf.envs import reward as reward_mod
+from selfconf.envs.actions import action_bound
 from selfconf.envs.seeding import SeededTask
 from selfconf.robots import ur5
 from selfconf.teleop.rewards import quadratic_reward, tracking_reward
@@ -83,10 +84,11 @@ class Teleoperation(SeededTask):
     """Track the operator's hand p* with the flange, keep the arm off the box and the table."""
 
     def __init__(self, reference_fn: ReferenceFn, n_steps: int, reward: RewardCfg,
-                 random: int | np.random.Generator | None = None):
+                 random: int | np.random.Generator | None = None, *, bound: object):
+        """``bound``: ``EnvCfg.action_bound`` (the UR5's own speed limits cap it)."""
         super().__init__(random)
         self.reference_fn, self.n_steps, self.reward_cfg = reference_fn, int(n_steps), reward
-        self._v_max = ur5.velocity_limits()
+        self._v_max = action_bound(ur5.velocity_limits(), bound)
         self._action = np.zeros(6)
         self._k = 0
         self._reward = 0.0
@@ -122,8 +124,8 @@ class Teleoperation(SeededTask):
             raise ValueError(f"action must have shape (6,) (qdot* of {', '.join(ur5.JOINT_NAMES)}), got {a.shape}")
         if not np.all(np.abs(a) <= self._v_max):  # False for NaN too
             i = int(np.argmax(~(np.abs(a) <= self._v_max)))
-            raise ValueError(f"action[{i}] = {a[i]!r} rad/s for joint {ur5.JOINT_NAMES[i]} is outside its velocity "
-                             f"limit [-{self._v_max[i]:.6g}, {self._v_max[i]:.6g}] rad/s (actions are never clipped)")
+            raise ValueError(f"action[{i}] = {float(a[i])!r} rad/s for joint {ur5.JOINT_NAMES[i]} is outside its action "
+                             f"bound [-{self._v_max[i]:.6g}, {self._v_max[i]:.6g}] rad/s (actions are never clipped)")
 
     def before_step(self, action, physics):
         a = np.asarray(action, dtype=np.float64)
@@ -165,7 +167,7 @@ def make_env(reference_fn: ReferenceFn, n_steps: int, scene: TeleopSceneCfg = Te
     physics = TeleopPhysics.from_xml_string(ur5.build_mjcf(scene, env))
     physics.set_velocity_gain(env.velocity_gain)
     n_sub = int(round(env.control_dt / env.physics_dt))
-    task = Teleoperation(reference_fn, n_steps, reward, random=seed)
+    task = Teleoperation(reference_fn, n_steps, reward, random=seed, bound=env.action_bound)
     time_limit = (n_steps - 0.5) * physics.timestep() * n_sub
     return control.Environment(physics, task, time_limit=time_limit, n_sub_steps=n_sub)
 

@@ -33,8 +33,7 @@ class VT6Task(WeldTarget, ca.CollisionAvoidance):
         super().__init__(task, scene, env, reward, random)
         lim = robot.joint_limits()
         self._q_lo, self._q_hi = lim[:, 0].copy(), lim[:, 1].copy()
-        self._v_max = robot.velocity_limits()
-        self._v_lo = -self._v_max
+        self.set_speed_limits(robot.velocity_limits())
         self._weld = None if weld is None else WeldSequence(weld_points(scene, weld), weld.tolerance)
 
 

@@ -221,6 +221,18 @@ def tables_section(thesis_values: dict, metrics: Metrics) -> list[str]:
     return out
 
 
+def chapter_9_ablation_section(thesis_values: dict, metrics: Metrics) -> list[str]:
+    """The Chapter 9 ablation (no thesis table), from ``ch9_ablation.json``."""
+    from selfconf.report.ablation_ch9 import ablation_section
+
+    try:
+        data = metrics.get("ch9_ablation")
+    except MissingMetrics:
+        return ["## Chapter 9 ablation: why the agent collides", "",
+                "not yet run (`ch9_ablation.json` not produced yet)", ""]
+    return ablation_section(data, thesis_values["table_9_2"])
+
+
 def chapter_6_section(metrics: Metrics) -> list[str]:
     """Chapter 6 (no thesis table): the switching policies per cost, from ``ch6.json``."""
     out = ["## Chapter 6: the DRL switching block", ""]
@@ -295,6 +307,7 @@ def render(cfg: ReportCfg, metrics_root: str | Path, deviations_path: str | Path
         *claims_section(results),
         *tables_section(load_yaml(cfg.reference), metrics),
         *sensitivity_section(load_yaml(cfg.reference), metrics),
+        *chapter_9_ablation_section(load_yaml(cfg.reference), metrics),
         *chapter_6_section(metrics),
         *chapter_11_section(claims, metrics),
         *deviations_section(deviations_path),

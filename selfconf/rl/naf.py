@@ -10,6 +10,7 @@ The update is :meth:`NAF.train`; the networks are in :mod:`selfconf.rl.policies`
 
 from __future__ import annotations
 
+import math
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -98,6 +99,10 @@ class NAF(OffPolicyAlgorithm):
         network, updated from every sampled minibatch (Algorithm 2's "normalize the mini batch")
     :param max_grad_norm: gradient-norm clipping bound (10, SB3's DQN default)
     :param loss: "mse" (Eq 3.15, default) or "smooth_l1" (Huber)
+    :param log_diagnostics: accumulate, per gradient step, what shows a diverging NAF (the mean
+        of V(x) and of the target y, the share of mu's components within 1% of the action bound,
+        the share of L's diagonal at its clamps, the trace of P, the pre-clip gradient norm);
+        :meth:`pop_diagnostics` returns their means since the last call. Changes no result.
     :param replay_buffer_class: replay buffer class (None: SB3's choice)
     :param replay_buffer_kwargs: keyword arguments of the replay buffer
     :param optimize_memory_usage: SB3's memory-efficient replay buffer variant
@@ -133,6 +138,7 @@ class NAF(OffPolicyAlgorithm):
         normalize_input: bool = True,
         max_grad_norm: float = 10.0,
         loss: str = "mse",
+        log_diagnostics: bool = False,
         replay_buffer_class: type[ReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
         optimize_memory_usage: bool = False,
@@ -184,6 +190,9 @@ class NAF(OffPolicyAlgorithm):
         self.normalize_input = bool(normalize_input)
         self.max_grad_norm = float(max_grad_norm)
         self.loss = loss
+        self.log_diagnostics = bool(log_diagnostics)
+        self._diag_sums: dict[str, float] = {}
+        self._diag_n = 0
         #: Mean loss of the last ``train()`` call (nan before any), for per-episode loss callbacks.
         self.last_train_loss = float("nan")
         if _init_setup_model:
@@ -252,12 +261,15 @@ class NAF(OffPolicyAlgorithm):
             gamma = data.discounts if data.discounts is not None else self.gamma
             with th.no_grad():
                 target = naf_td_target(data.rewards, data.dones, self.q_net_target.value(next_obs), gamma, self.reward_scale)
-            q = self.q_net.q_value(obs, data.actions)
+            v, mu, l_mat = self.q_net(obs)
+            q = v + self.q_net.advantage_from(mu, l_mat, data.actions)  # Q (3.18), as NAFNetwork.q_value
             loss = loss_fn(q, target)
             self.policy.optimizer.zero_grad(set_to_none=True)
             loss.backward()
-            th.nn.utils.clip_grad_norm_(self._params, self.max_grad_norm)
+            grad_norm = th.nn.utils.clip_grad_norm_(self._params, self.max_grad_norm)
             self.policy.optimizer.step()
+            if self.log_diagnostics:
+                self._add_diagnostics(v, mu, l_mat, target, grad_norm)
             self.soft_update()
             losses.append(loss.detach())
 
@@ -266,6 +278,30 @@ class NAF(OffPolicyAlgorithm):
             self.last_train_loss = float(th.stack(losses).mean())
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
         self.logger.record("train/loss", self.last_train_loss)
+
+    @th.no_grad()
+    def _add_diagnostics(self, v: th.Tensor, mu: th.Tensor, l_mat: th.Tensor, target: th.Tensor,
+                         grad_norm: th.Tensor) -> None:
+        net = self.q_net
+        diag = th.diagonal(l_mat, dim1=-2, dim2=-1)
+        step = {
+            "v_mean": float(v.mean()),
+            "target_mean": float(target.mean()),
+            "mu_saturated": float((mu.abs() > 0.99).float().mean()),
+            "l_diag_at_max": float((diag >= math.exp(net.log_l_diag_max) * (1 - 1e-4)).float().mean()),
+            "l_diag_at_min": float((diag <= math.exp(net.log_l_diag_min) * (1 + 1e-4)).float().mean()),
+            "p_trace": float(l_mat.square().sum((-2, -1)).mean()),  # trace(L L^T) = ||L||_F^2
+            "grad_norm": float(grad_norm),
+        }
+        for k, x in step.items():
+            self._diag_sums[k] = self._diag_sums.get(k, 0.0) + x
+        self._diag_n += 1
+
+    def pop_diagnostics(self) -> dict[str, float]:
+        """Means of the diagnostics (see ``log_diagnostics``) since the last call; {} if none."""
+        n, sums = self._diag_n, self._diag_sums
+        self._diag_sums, self._diag_n = {}, 0
+        return {k: x / n for k, x in sorted(sums.items())} if n else {}
 
     def learn(
         self: SelfNAF,
@@ -286,7 +322,8 @@ class NAF(OffPolicyAlgorithm):
         )
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "q_net", "q_net_target", "_params", "_target_params"]
+        return [*super()._excluded_save_params(), "q_net", "q_net_target", "_params", "_target_params",
+                "_diag_sums", "_diag_n"]
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         return ["policy", "policy.optimizer"], []

@@ -290,6 +290,7 @@ class EpisodeLog(BaseCallback):
             "episode": len(self.rows) + 1, "reward": self._ret,
             "loss": self._loss_sum / self._loss_n if self._loss_n else float("nan"),
             **self.stats.row(), "noise_scale": self._scale,
+            **(self.model.pop_diagnostics() if getattr(self.model, "log_diagnostics", False) else {}),
         })
         self.bar.update(1)
         self.bar.set_postfix(reward=f"{self._ret:.4g}", refresh=False)
@@ -360,11 +361,12 @@ def _resume(work_dir: Path, key: str, vec, seeder: EpisodeSeeding) -> tuple[NAF,
 
 def train(cfg: Ch9Cfg, case: str, seed: int, out_dir, model_dir, work_dir, *,
           save_checkpoints: bool = False, progress: bool = True, stop_after: int | None = None,
-          timings_path=None) -> list[dict]:
+          timings_path=None, diagnostics: bool = False) -> list[dict]:
     """Train NAF on ``case`` with ``seed`` (Sec 9.4); returns the per-episode rows.
 
     ``out_dir`` receives the deterministic artifacts, ``model_dir`` SB3's model and replay buffer,
-    ``work_dir`` the resume state (removed when the training completes).
+    ``work_dir`` the resume state (removed when the training completes). ``diagnostics`` adds the
+    learner's per-episode diagnostics (``NAF.log_diagnostics``) to the rows.
     """
     if case not in cfg.cases:
         raise KeyError(f"unknown case {case!r}; params.yaml ch9.cases has {sorted(cfg.cases)}")
@@ -374,21 +376,22 @@ def train(cfg: Ch9Cfg, case: str, seed: int, out_dir, model_dir, work_dir, *,
         out_dir=out_dir, model_dir=model_dir, work_dir=work_dir, meta={"case": case, "seed": seed},
         stats=ReachingStats(), checkpoint_every=cfg.eval.checkpoint_every, resume_every=cfg.resume_every,
         save_checkpoints=save_checkpoints, progress=progress, stop_after=stop_after,
-        timings_path=timings_path, desc=f"{case} seed {seed}")
+        timings_path=timings_path, desc=f"{case} seed {seed}", diagnostics=diagnostics)
 
 
 def train_naf(env: gym.Env, make_model: Callable[[Any], NAF], key: str, *, seed: int, episodes: int,
               n_steps: int, out_dir, model_dir, work_dir, meta: dict, stats: EpisodeStats,
               checkpoint_every: int, resume_every: int, save_checkpoints: bool = False,
               progress: bool = True, stop_after: int | None = None, timings_path=None,
-              desc: str = "") -> list[dict]:
+              desc: str = "", diagnostics: bool = False) -> list[dict]:
     """The training loop every chapter shares: ``episodes`` episodes of ``n_steps`` steps of
     ``env`` (each reset seeded by :func:`episode_seed`), one agent from ``make_model(vec_env)``,
     exact resume from ``work_dir`` when its state carries the same ``key``.
 
     Writes ``weights.npz``, ``episodes.json`` (``meta`` plus the rows) and checkpoints to
     ``out_dir``, ``model.zip`` and ``replay_buffer.pkl`` to ``model_dir``, the wall time (with
-    ``meta``) to ``timings_path``. Returns the per-episode rows (fewer than ``episodes`` when
+    ``meta``) to ``timings_path``; ``diagnostics`` logs the learner's diagnostics per episode.
+    Returns the per-episode rows (fewer than ``episodes`` when
     ``stop_after`` interrupted it; the resume state is then in ``work_dir``).
     """
     torch.set_num_threads(1)
@@ -401,6 +404,7 @@ def train_naf(env: gym.Env, make_model: Callable[[Any], NAF], key: str, *, seed:
         model, rows = make_model(vec), []
     else:
         model, rows = resumed
+    model.log_diagnostics = diagnostics
     model.set_logger(Logger(folder=None, output_formats=[]))
     total = episodes * n_steps
     log = EpisodeLog(out_dir, work_dir, key, seeder, episodes, checkpoint_every,

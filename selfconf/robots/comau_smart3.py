@@ -215,6 +215,10 @@ def _xml(scene: SceneCfg, env: EnvCfg, kv: np.ndarray) -> str:
     p0, p1 = obstacle_path(scene)
     tgt = line_centre(scene)
     turret_top = SHOULDER_HEIGHT - BASE_HEIGHT
+    # scene.obstacle_contacts: the sphere (contype 1) collides with the arm's links (conaffinity 1)
+    # only; the links never collide with each other (contype 0), the line and floor with nothing.
+    arm = ' conaffinity="1"' if scene.obstacle_contacts else ""
+    flags = "" if scene.obstacle_contacts else '\n    <flag contact="disable"/>'
 
     def joint(i, axis):
         return (f'<joint name="{JOINT_NAMES[i]}" axis="{axis}" range="{_f(*rng[i])}" '
@@ -226,8 +230,7 @@ def _xml(scene: SceneCfg, env: EnvCfg, kv: np.ndarray) -> str:
         for i in range(len(JOINT_NAMES)))
     return f"""<mujoco model="comau_smart3_s2_collision_avoidance">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="{env.physics_dt:.9g}" integrator="implicitfast" gravity="0 0 -9.81">
-    <flag contact="disable"/>
+  <option timestep="{env.physics_dt:.9g}" integrator="implicitfast" gravity="0 0 -9.81">{flags}
   </option>
   <default>
     <geom contype="0" conaffinity="0" group="0"/>
@@ -253,33 +256,33 @@ def _xml(scene: SceneCfg, env: EnvCfg, kv: np.ndarray) -> str:
       <site name="{TARGET_SITE}" type="sphere" size="0.03" rgba="0.05 0.05 0.05 1"/>
     </body>
     <body name="{OBSTACLE_BODY}" mocap="true" pos="{_f(*p0)}">
-      <geom name="{OBSTACLE_GEOM}" type="sphere" size="{scene.obstacle_radius:.9g}" material="obstacle"/>
+      <geom name="{OBSTACLE_GEOM}" type="sphere" size="{scene.obstacle_radius:.9g}" material="obstacle"{' contype="1"' if scene.obstacle_contacts else ""}/>
     </body>
-    <geom name="base_col" type="capsule" material="dark" size="{r['base']}"
+    <geom name="base_col"{arm} type="capsule" material="dark" size="{r['base']}"
           fromto="{_f(0, 0, 0, 0, 0, BASE_HEIGHT)}"/>
     <body name="turret" pos="{_f(0, 0, BASE_HEIGHT)}" gravcomp="1">
       {joint(0, "0 0 1")}
-      <geom name="turret_col" type="capsule" material="robot" size="{r['turret']}" mass="{m['turret']}"
+      <geom name="turret_col"{arm} type="capsule" material="robot" size="{r['turret']}" mass="{m['turret']}"
             fromto="{_f(0, 0, 0, SHOULDER_OFFSET, 0, turret_top)}"/>
       <body name="upper_arm" pos="{_f(SHOULDER_OFFSET, 0, turret_top)}" gravcomp="1">
         {joint(1, "0 1 0")}
-        <geom name="upper_arm_col" type="capsule" material="robot" size="{r['upper_arm']}"
+        <geom name="upper_arm_col"{arm} type="capsule" material="robot" size="{r['upper_arm']}"
               mass="{m['upper_arm']}" fromto="{_f(0, 0, 0, 0, 0, L1)}"/>
         <body name="forearm" pos="{_f(0, 0, L1)}" gravcomp="1">
           {joint(2, "0 1 0")}
-          <geom name="forearm_col" type="capsule" material="robot" size="{r['forearm']}"
+          <geom name="forearm_col"{arm} type="capsule" material="robot" size="{r['forearm']}"
                 mass="{m['forearm']}" fromto="{_f(-0.12, 0, ELBOW_OFFSET, WRIST_ROLL_AT, 0, ELBOW_OFFSET)}"/>
           <body name="forearm2" pos="{_f(WRIST_ROLL_AT, 0, ELBOW_OFFSET)}" gravcomp="1">
             {joint(3, "1 0 0")}
-            <geom name="forearm2_col" type="capsule" material="robot" size="{r['forearm2']}"
+            <geom name="forearm2_col"{arm} type="capsule" material="robot" size="{r['forearm2']}"
                   mass="{m['forearm2']}" fromto="{_f(0, 0, 0, FOREARM - WRIST_ROLL_AT - 0.05, 0, 0)}"/>
             <body name="wrist" pos="{_f(FOREARM - WRIST_ROLL_AT, 0, 0)}" gravcomp="1">
               {joint(4, "0 1 0")}
-              <geom name="wrist_col" type="capsule" material="dark" size="{r['wrist']}"
+              <geom name="wrist_col"{arm} type="capsule" material="dark" size="{r['wrist']}"
                     mass="{m['wrist']}" fromto="{_f(0, -0.05, 0, 0, 0.05, 0)}"/>
               <body name="tool" gravcomp="1">
                 {joint(5, "1 0 0")}
-                <geom name="tool_col" type="capsule" material="dark" size="{r['tool']}"
+                <geom name="tool_col"{arm} type="capsule" material="dark" size="{r['tool']}"
                       mass="{m['tool']}" fromto="{_f(0.06, 0, 0, L3 - 0.04, 0, 0)}"/>
                 <site name="{EE_SITE}" pos="{_f(L3, 0, 0)}" size="0.015" rgba="0 0.8 0 1"/>
               </body>

@@ -435,6 +435,9 @@ def _capsules_at_zero() -> dict[str, tuple[np.ndarray, np.ndarray]]:
 
 
 def _xml(scene: SceneCfg, env: EnvCfg, kv: np.ndarray) -> str:
+    # scene.obstacle_contacts: as the Comau model (sphere contype 1, links conaffinity 1)
+    arm = ' conaffinity="1"' if scene.obstacle_contacts else ""
+    flags = "" if scene.obstacle_contacts else '\n    <flag contact="disable"/>'
     rng = joint_limits()
     vmax = velocity_limits()
     r, m = RADIUS, MASS
@@ -446,7 +449,7 @@ def _xml(scene: SceneCfg, env: EnvCfg, kv: np.ndarray) -> str:
     def capsule(i: int, name: str, material: str) -> str:
         inv = np.linalg.inv(zero[i])
         a, b = ((inv @ np.append(p, 1.0))[:3] for p in caps[name])
-        return (f'<geom name="{name}_col" type="capsule" material="{material}" size="{r[name]}" '
+        return (f'<geom name="{name}_col"{arm} type="capsule" material="{material}" size="{r[name]}" '
                 f'mass="{m[name]}" fromto="{_f(*a, *b)}"/>')
 
     def joint(i: int) -> str:
@@ -471,8 +474,7 @@ def _xml(scene: SceneCfg, env: EnvCfg, kv: np.ndarray) -> str:
     base_top = PEDESTAL_HEIGHT + BASE_TOP
     return f"""<mujoco model="epson_vt6_collision_avoidance">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="{env.physics_dt:.17g}" integrator="implicitfast" gravity="0 0 -9.81">
-    <flag contact="disable"/>
+  <option timestep="{env.physics_dt:.17g}" integrator="implicitfast" gravity="0 0 -9.81">{flags}
   </option>
   <default>
     <geom contype="0" conaffinity="0" group="0"/>
@@ -498,9 +500,9 @@ def _xml(scene: SceneCfg, env: EnvCfg, kv: np.ndarray) -> str:
       <site name="{TARGET_SITE}" type="sphere" size="0.02" rgba="0.05 0.05 0.05 1"/>
     </body>
     <body name="{OBSTACLE_BODY}" mocap="true" pos="{_f(*p0)}">
-      <geom name="{OBSTACLE_GEOM}" type="sphere" size="{scene.obstacle_radius:.17g}" material="obstacle"/>
+      <geom name="{OBSTACLE_GEOM}" type="sphere" size="{scene.obstacle_radius:.17g}" material="obstacle"{' contype="1"' if scene.obstacle_contacts else ""}/>
     </body>
-    <geom name="base_col" type="capsule" material="dark" size="{r['base']}"
+    <geom name="base_col"{arm} type="capsule" material="dark" size="{r['base']}"
           fromto="{_f(0, 0, 0, 0, 0, base_top)}"/>
     {inner}
   </worldbody>
