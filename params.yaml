@@ -101,9 +101,12 @@ ch6:                       # Chapter 6: DRL switching block (Sec 6.3-6.4); plant
     bumpless_transfer: false               # Fig 6.6: a torque peak at each switch
   naf:                     # as ch9.naf (Table 9.1) except the reward scale and buffer (ours)
     learning_rate: 1.0e-3
+    learning_rate_final: null   # eta at the end, linear from learning_rate (ours); null: constant
+    loss: mse                # Algorithm 2's squared TD error; smooth_l1: Huber (ours)
     gamma: 0.99
     tau: 1.0e-3
     net_arch: [128, 128]
+    shared_trunk: true
     batch_size: 128
     buffer_size: 50000     # a whole training: 500 x 100 transitions
     learning_starts: 1000
@@ -147,9 +150,12 @@ ch9:                       # Chapter 9: end-to-end collision avoidance with NAF 
         action_bound: speed_limits}   # qdot* bound, rad/s: speed_limits or a number (per joint: a list); D9.11
   naf:
     learning_rate: 1.0e-3
+    learning_rate_final: null   # eta at the end, linear from learning_rate (ours); null: constant
+    loss: mse                # Algorithm 2's squared TD error; smooth_l1: Huber (ours)
     gamma: 0.99
     tau: 1.0e-3
     net_arch: [128, 128]     # ours
+    shared_trunk: true       # one trunk for V, mu and L (ours); false: one each
     batch_size: 128          # ours
     buffer_size: 200000      # a whole training: 550 x 360 transitions
     learning_starts: 1000    # ours

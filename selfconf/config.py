@@ -410,9 +410,17 @@ class NAFCfg(Strict):
     """NAF hyperparameters (Algorithm 2, Table 9.1; the network and batch are ours)."""
 
     learning_rate: PosFloat = 1.0e-3  #: eta, Table 9.1
+    #: eta at the end of a training, reached linearly from ``learning_rate`` (ours; None: constant,
+    #: as Table 9.1)
+    learning_rate_final: PosFloat | None = None
+    #: the TD loss of Algorithm 2: "mse" (its squared error) or "smooth_l1" (Huber, ours)
+    loss: Literal["mse", "smooth_l1"] = "mse"
     gamma: Annotated[float, Field(gt=0, lt=1)] = 0.99  #: Table 9.1
     tau: Annotated[float, Field(gt=0, le=1)] = 1.0e-3  #: Table 9.1
     net_arch: tuple[PosInt, ...] = (128, 128)
+    #: one trunk of ``net_arch`` for V, mu and L (ours), or one each (theta^V, theta^mu, theta^P of
+    #: Algorithm 2, Eq 3.20's "dedicated neural network")
+    shared_trunk: bool = True
     batch_size: PosInt = 128
     buffer_size: PosInt = 200_000  #: holds a whole training (550 x 360 = 198,000 transitions)
     learning_starts: Annotated[int, Field(ge=0)] = 1000

@@ -412,3 +412,35 @@ def test_callback_sees_per_episode_loss():
     cb = EpisodeLoss()
     _pendulum().learn(400, callback=cb)
     assert len(cb.losses) == 2 and all(np.isfinite(cb.losses))
+
+
+def test_separate_trunks_hold_the_equations_and_round_trip(tmp_path):
+    net = _net(shared_trunk=False)
+    assert not hasattr(net, "trunk") and len(net.trunks) == 3
+    obs = th.randn(32, 4)
+    v, mu, l_mat = net(obs)
+    th.testing.assert_close(net.value(obs), v)
+    th.testing.assert_close(net.greedy_action(obs), mu)
+    p = net.p_matrix(obs)
+    assert th.linalg.eigvalsh(p).min() > 0  # (3.20)
+    u = th.randn(32, 3).clamp(-1, 1)
+    assert (net.q_value(obs, u) <= net.q_value(obs, mu) + 1e-6).all()  # (3.22)
+    # V's trunk alone moves V: mu and L do not depend on theta^V
+    with th.no_grad():
+        net.trunks[0][0].weight.add_(1.0)
+    v2, mu2, l2 = net(obs)
+    assert not th.allclose(v2, v) and th.equal(mu2, mu) and th.equal(l2, l_mat)
+    model = _pendulum(policy_kwargs={**TINY, "shared_trunk": False}).learn(120)
+    model.save(tmp_path / "m.zip")
+    loaded = NAF.load(tmp_path / "m.zip")
+    assert loaded.q_net.shared_trunk is False
+    _assert_same_state(_state(model), _state(loaded))
+
+
+def test_linear_learning_rate_schedule_reaches_its_end():
+    from selfconf.rl.training import LinearLR
+
+    model = _pendulum(learning_rate=LinearLR(1e-3, 1e-5)).learn(400)
+    lr = model.policy.optimizer.param_groups[0]["lr"]
+    assert lr == pytest.approx(1e-5, rel=0.02)  # progress remaining 0 at the last update
+    assert model.lr_schedule(1.0) == pytest.approx(1e-3) and model.lr_schedule(0.5) == pytest.approx(5.05e-4)

@@ -23,10 +23,13 @@ from torch import nn
 
 
 class NAFNetwork(nn.Module):
-    """Shared MLP trunk on the (optionally normalised) observation, with heads V, mu and L.
+    """MLP on the (optionally normalised) observation, with heads V, mu and L.
 
-    One linear layer on top of the trunk produces, in this order, V (1 value), the pre-tanh mu
-    (n values) and the n(n+1)/2 entries of L's lower triangle (row-major, ``torch.tril_indices``).
+    With ``shared_trunk`` (default) one trunk feeds one linear layer that produces, in this order,
+    V (1 value), the pre-tanh mu (n values) and the n(n+1)/2 entries of L's lower triangle
+    (row-major, ``torch.tril_indices``). Without it V, mu and L each have a trunk of their own
+    (``net_arch`` each) and a head (theta^V, theta^mu, theta^P of Algorithm 2: the "dedicated
+    neural network" of Eq 3.20); the outputs are the same.
     Diagonal entries of L are ``exp(clamp(z, log l_diag_min, log l_diag_max))`` (positive and
     bounded, so P is positive definite and no exp overflows); off-diagonal entries are
     ``clamp(z, -l_offdiag_max, l_offdiag_max)``.
@@ -48,6 +51,7 @@ class NAFNetwork(nn.Module):
     :param l_diag_max: upper bound of L's diagonal
     :param l_offdiag_max: bound of |L_ij|, i > j
     :param norm_eps: added to the variance before the square root
+    :param shared_trunk: one trunk for V, mu and L (True) or one each (False)
     """
 
     def __init__(
@@ -62,6 +66,7 @@ class NAFNetwork(nn.Module):
         l_diag_max: float = 1e2,
         l_offdiag_max: float = 1e2,
         norm_eps: float = 1e-8,
+        shared_trunk: bool = True,
     ) -> None:
         super().__init__()
         if not 0 < l_diag_min < l_diag_max:
@@ -75,14 +80,24 @@ class NAFNetwork(nn.Module):
         self.l_offdiag_max = float(l_offdiag_max)
         self.norm_eps = float(norm_eps)
 
-        layers: list[nn.Module] = []
-        last = self.obs_dim
-        for width in net_arch:
-            layers += [nn.Linear(last, int(width)), activation_fn()]
-            last = int(width)
-        self.trunk = nn.Sequential(*layers)
+        self.shared_trunk = bool(shared_trunk)
+
+        def mlp() -> tuple[nn.Sequential, int]:
+            layers: list[nn.Module] = []
+            last = self.obs_dim
+            for width in net_arch:
+                layers += [nn.Linear(last, int(width)), activation_fn()]
+                last = int(width)
+            return nn.Sequential(*layers), last
+
         self.n_tril = n * (n + 1) // 2
-        self.head = nn.Linear(last, 1 + n + self.n_tril)
+        if self.shared_trunk:
+            self.trunk, last = mlp()
+            self.head = nn.Linear(last, 1 + n + self.n_tril)
+        else:  # V, mu, L in this order
+            parts = [mlp() for _ in range(3)]
+            self.trunks = nn.ModuleList(t for t, _ in parts)
+            self.heads = nn.ModuleList(nn.Linear(w, k) for (_, w), k in zip(parts, (1, n, self.n_tril)))
 
         rows, cols = th.tril_indices(n, n)
         self.register_buffer("tril_rows", rows, persistent=False)
@@ -126,7 +141,18 @@ class NAFNetwork(nn.Module):
 
     # ---------------------------------------------------------------- heads
     def _head(self, obs: th.Tensor) -> th.Tensor:
-        return self.head(self.trunk(self.normalize(obs)))
+        x = self.normalize(obs)
+        if self.shared_trunk:
+            return self.head(self.trunk(x))
+        return th.cat([h(t(x)) for t, h in zip(self.trunks, self.heads)], dim=-1)
+
+    def _part(self, obs: th.Tensor, i: int) -> th.Tensor:
+        """Head ``i`` alone (0: V, 1: pre-tanh mu), evaluating only what it needs."""
+        x = self.normalize(obs)
+        if not self.shared_trunk:
+            return self.heads[i](self.trunks[i](x))
+        rows = slice(0, 1) if i == 0 else slice(1, 1 + self.action_dim)
+        return nn.functional.linear(self.trunk(x), self.head.weight[rows], self.head.bias[rows])
 
     def l_from_entries(self, z: th.Tensor) -> th.Tensor:
         """Lower-triangular L (B, n, n) from the n(n+1)/2 raw head outputs ``z`` (B, n(n+1)/2)."""
@@ -150,14 +176,11 @@ class NAFNetwork(nn.Module):
 
     def value(self, obs: th.Tensor) -> th.Tensor:
         """V(x) (B, 1): the maximum of Q over u (only the V head's row of the last layer is evaluated)."""
-        feats = self.trunk(self.normalize(obs))
-        return nn.functional.linear(feats, self.head.weight[:1], self.head.bias[:1])
+        return self._part(obs, 0)
 
     def greedy_action(self, obs: th.Tensor) -> th.Tensor:
         """mu(x) (B, n), the maximiser of Q (Eq 3.22), in the scaled action space."""
-        n = self.action_dim
-        feats = self.trunk(self.normalize(obs))
-        return th.tanh(nn.functional.linear(feats, self.head.weight[1 : 1 + n], self.head.bias[1 : 1 + n]))
+        return th.tanh(self._part(obs, 1))
 
     def l_matrix(self, obs: th.Tensor) -> th.Tensor:
         return self(obs)[2]
@@ -200,6 +223,7 @@ class NAFPolicy(BasePolicy):
     :param l_diag_min: lower bound of L's diagonal
     :param l_diag_max: upper bound of L's diagonal
     :param l_offdiag_max: bound of L's off-diagonal entries
+    :param shared_trunk: one trunk for V, mu and L, or one each (see ``NAFNetwork``)
     :param optimizer_class: optimiser (Adam; Algorithm 2 leaves the gradient method open)
     :param optimizer_kwargs: extra optimiser arguments besides the learning rate (Adam gets
         ``fused=True`` unless ``fused`` or ``foreach`` is given)
@@ -221,6 +245,7 @@ class NAFPolicy(BasePolicy):
         l_diag_min: float = 1e-3,
         l_diag_max: float = 1e2,
         l_offdiag_max: float = 1e2,
+        shared_trunk: bool = True,
         optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
         optimizer_kwargs: dict[str, Any] | None = None,
         normalize_images: bool = True,
@@ -247,6 +272,7 @@ class NAFPolicy(BasePolicy):
             l_diag_min=l_diag_min,
             l_diag_max=l_diag_max,
             l_offdiag_max=l_offdiag_max,
+            shared_trunk=shared_trunk,
         )
         self._build(lr_schedule)
 
@@ -291,6 +317,7 @@ class NAFPolicy(BasePolicy):
                 l_diag_min=kw["l_diag_min"],
                 l_diag_max=kw["l_diag_max"],
                 l_offdiag_max=kw["l_offdiag_max"],
+                shared_trunk=kw["shared_trunk"],
                 optimizer_class=self.optimizer_class,
                 optimizer_kwargs=self.optimizer_kwargs,
             )

@@ -129,6 +129,26 @@ def make_agent(cfg: Ch9Cfg, env, seed: int) -> NAF:
     return make_naf(cfg.naf, env, seed)
 
 
+class LinearLR:
+    """SB3 learning-rate schedule: ``start`` at the beginning of training (progress remaining 1)
+    to ``end`` at its end (0), linearly. A class (not a lambda) so that saved models pickle it by
+    reference and byte-stably."""
+
+    def __init__(self, start: float, end: float) -> None:
+        self.start, self.end = float(start), float(end)
+
+    def __call__(self, progress_remaining: float) -> float:
+        return self.end + (self.start - self.end) * progress_remaining
+
+    def __repr__(self) -> str:
+        return f"LinearLR({self.start!r}, {self.end!r})"
+
+
+def learning_rate(n: NAFCfg):
+    """Table 9.1's constant eta, or :class:`LinearLR` to ``learning_rate_final``."""
+    return n.learning_rate if n.learning_rate_final is None else LinearLR(n.learning_rate, n.learning_rate_final)
+
+
 def make_naf(n: NAFCfg, env, seed: int) -> NAF:
     """NAF with hyperparameters ``n`` and the decaying OU noise of Table 9.1 on ``env``."""
     action_dim = int(np.prod(env.action_space.shape))
@@ -137,11 +157,11 @@ def make_naf(n: NAFCfg, env, seed: int) -> NAF:
         decay=n.noise_decay, seed=np.random.SeedSequence([int(seed), 0x0A0]),
     )
     return NAF(
-        "MlpPolicy", env, learning_rate=n.learning_rate, buffer_size=n.buffer_size,
+        "MlpPolicy", env, learning_rate=learning_rate(n), buffer_size=n.buffer_size,
         learning_starts=n.learning_starts, batch_size=n.batch_size, tau=n.tau, gamma=n.gamma,
         train_freq=1, gradient_steps=n.gradient_steps, action_noise=noise,
         reward_scale=n.reward_scale, normalize_input=n.normalize_input, max_grad_norm=n.max_grad_norm,
-        policy_kwargs={"net_arch": list(n.net_arch)}, seed=int(seed), device="cpu", verbose=0,
+        loss=n.loss, policy_kwargs={"net_arch": list(n.net_arch), "shared_trunk": n.shared_trunk}, seed=int(seed), device="cpu", verbose=0,
     )
 
 
