@@ -21,7 +21,7 @@ from conftest import ROOT, smoke_params_dict
 
 pytestmark = pytest.mark.integration
 
-GENERATED = ("figures", "metrics", "data/ch5", "data/ch6", "data/ch9", "data/ch10", "data/ch11", "data/ch12", "data/ch13",
+GENERATED = ("figures", "metrics", "data/ch5", "data/ch6", "data/ch9", "data/ch9_ablation", "data/ch10", "data/ch11", "data/ch12", "data/ch13",
              "thesis_tables.md", "dvc.lock")
 
 
@@ -105,6 +105,17 @@ def test_smoke_report_judges_chapter_9(smoke_repo):
     run = smoke_repo / "data" / "ch9"
     assert "transitions: 60 of capacity" in "\n".join(inspect(run / "models" / "case4_s0" / "replay_buffer.pkl"))
     assert "trained steps: 60" in "\n".join(inspect(run / "models" / "case4_s0" / "model.zip"))
+
+
+def test_smoke_ablation_of_chapter_9(smoke_repo):
+    text = (smoke_repo / "thesis_tables.md").read_text()
+    section = text.split("## Chapter 9 ablation: why the agent collides")[1].split("\n## ")[0]
+    for variant in ("today", "bound", "bound_height", "bound_height_contacts"):
+        assert f"| {variant} `" in section, variant
+    assert "The ablation supports `" in section
+    assert (smoke_repo / "figures" / "fig_9_ablation.png").stat().st_size > 1000
+    rows = yaml.safe_load((smoke_repo / "data/ch9_ablation/bound/train/case1_s0/episodes.json").read_text())["episodes"]
+    assert "mu_saturated" in rows[-1] and "p_trace" in rows[-1]  # the learner's diagnostics are logged
 
 
 def test_smoke_report_judges_chapter_6(smoke_repo):

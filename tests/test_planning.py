@@ -124,7 +124,7 @@ def test_switches_never_closer_than_hold_steps():
 
 def test_hybrid_controller_plans_on_entering_and_holds_the_goal():
     model = KinematicModel(XML)
-    ctrl = hybrid.HybridController(model, CFG, VMAX, 0.05, hybrid.SwitchLogic(0.16, 2))
+    ctrl = hybrid.HybridController(model, CFG, VMAX, VMAX, 0.05, hybrid.SwitchLogic(0.16, 2))
     ctrl.reset(1)
     target = protocol.targets(P)[250]
     q, drl = np.zeros(6), np.full(6, 0.123)
@@ -140,6 +140,22 @@ def test_hybrid_controller_plans_on_entering_and_holds_the_goal():
     for _ in range(3):
         ctrl.act(q, np.zeros(6), 1.0, target, drl)
     assert ctrl.plans == 2  # replanned on returning to the planner
+
+
+def test_hybrid_controller_keeps_to_the_action_bound():
+    model = KinematicModel(XML)
+    bound = np.full(6, 0.3)  # below 25% of every speed limit but j2's
+    ctrl = hybrid.HybridController(model, CFG, VMAX, bound, 0.05, hybrid.SwitchLogic(0.16, 2))
+    ctrl.reset(1)
+    target = protocol.targets(P)[250]
+    q, peak = np.zeros(6), np.zeros(6)
+    for _ in range(400):
+        a, _ = ctrl.act(q, np.zeros(6), 1.0, target, np.zeros(6))
+        assert np.all(np.abs(a) <= bound)
+        peak = np.maximum(peak, np.abs(a))
+        q = q + 0.05 * a
+    assert np.linalg.norm(model.fk(q) - target) < 2 * CFG.ik_tolerance  # slower, still there
+    assert peak.max() > 0.2  # the bound is what the time law ran at, not a clip of a faster one
 
 
 def test_protocol_targets_span_the_line():

@@ -64,11 +64,16 @@ class SwitchLogic:
 
 @dataclass
 class HybridController:
-    """Algorithm 3 for one arm. :meth:`act` returns qdot* for the next control step."""
+    """Algorithm 3 for one arm. :meth:`act` returns qdot* for the next control step.
+
+    ``v_max``: the joints' speed limits (the planner's time law runs at ``speed_scale`` of them);
+    ``v_bound``: the bound on qdot* of the task (``EnvCfg.action_bound``), which caps both the time
+    law's speeds and every command."""
 
     model: KinematicModel
     cfg: PlannerCfg
     v_max: np.ndarray
+    v_bound: np.ndarray
     dt: float
     logic: SwitchLogic
     seed: int = 0
@@ -99,7 +104,8 @@ class HybridController:
             path = np.stack([q, q])  # hold position until the next switch
         else:
             path = res.path
-        self._traj = sbl.joint_trajectory(path, self.v_max, c, v0=qdot)
+        limits = np.minimum(self.v_max, np.asarray(self.v_bound, float) / c.speed_scale)  # time-law speeds <= v_bound
+        self._traj = sbl.joint_trajectory(path, limits, c, v0=qdot)
         self._t = 0.0
         self._target = np.array(target, float)
 
@@ -113,4 +119,4 @@ class HybridController:
             self._replan(np.asarray(q, float), np.asarray(qdot, float), target)
         self._t += self.dt
         q_next, _ = self._traj.at(self._t)
-        return np.clip((q_next - q) / self.dt, -self.v_max, self.v_max), mode
+        return np.clip((q_next - q) / self.dt, -self.v_bound, self.v_bound), mode

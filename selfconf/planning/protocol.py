@@ -26,6 +26,7 @@ import numpy as np
 from tqdm import tqdm
 
 from selfconf.config import Params
+from selfconf.envs.actions import action_bound
 from selfconf.io import save_npz
 from selfconf.planning import scenarios as S
 from selfconf.planning.hybrid import DRL, HybridController, SwitchLogic
@@ -84,11 +85,12 @@ def run_episodes(p: Params, scenario: str, strategy: str, predict: Callable[[np.
             _place_target(env, obs[i], target_points[i])
     metric = np.array([env.dm_env.physics.obstacle_distance() for env in envs])
     v_max = robot.velocity_limits()
+    v_bound = action_bound(v_max, p.ch9.env.action_bound, "ch9.env.action_bound")
     ctrls = []
     if strategy == "hybrid":
         model = planning_model(p)
         for s in seeds:
-            c = HybridController(model, p.ch11.planner, v_max, p.ch9.env.control_dt,
+            c = HybridController(model, p.ch11.planner, v_max, v_bound, p.ch9.env.control_dt,
                                  SwitchLogic(p.ch11.epsilon, p.ch11.hold_steps))
             c.reset(int(s))
             ctrls.append(c)

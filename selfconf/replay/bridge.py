@@ -35,6 +35,7 @@ from typing import Callable
 import numpy as np
 
 from selfconf.config import Params
+from selfconf.envs.actions import action_bound
 from selfconf.replay.client import Client
 
 #: Slices of the VT6 state (9.4).
@@ -103,7 +104,8 @@ def run_virtual(p: Params, predict: Callable[[np.ndarray], np.ndarray], emit: Ca
     physics = env.dm_env.physics
     model = KinematicModel(epson_vt6.build_mjcf(epson_vt6.default_scene(), p.ch9.env),
                            joint_limits=epson_vt6.joint_limits())
-    ctrl = HybridController(model, p.ch11.planner, epson_vt6.velocity_limits(), dt,
+    v_max = epson_vt6.velocity_limits()
+    ctrl = HybridController(model, p.ch11.planner, v_max, action_bound(v_max, p.ch9.env.action_bound, "ch9.env.action_bound"), dt,
                             SwitchLogic(p.ch13.epsilon, p.ch11.hold_steps))
     ctrl.reset(seed)
     metric = float(physics.obstacle_distance())
