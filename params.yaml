@@ -143,14 +143,14 @@ ch9:                       # Chapter 9: end-to-end collision avoidance with NAF 
     obstacle_speed: 0.2
     path_length: 2.25
     path_x: 0.55
-    path_z: 1.05
+    path_z: 0.875            # the target's height (Secs 9.2.3, 10.2; D9.12); was 1.05 (D9.4)
     obstacle_motion: {p_reverse: 0.02, p_stop: 0.01, stop_steps: [5, 30]}   # ours
     obstacle_contacts: false   # the sphere respondable (pushes the arm): D9.13
   env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 190.0,   # velocity_gain ours (< 1/physics_dt)
-        action_bound: speed_limits}   # qdot* bound, rad/s: speed_limits or a number (per joint: a list); D9.11
+        action_bound: 1.0}   # qdot* within +-1 rad/s (speed_limits: each joint's maximum speed; per joint: a list); D9.11
   naf:
     learning_rate: 1.0e-3
-    learning_rate_final: null   # eta at the end, linear from learning_rate (ours); null: constant
+    learning_rate_final: 1.0e-5   # linear decay of eta over the training (D9.15; null: constant)
     loss: mse                # Algorithm 2's squared TD error; smooth_l1: Huber (ours)
     gamma: 0.99
     tau: 1.0e-3
@@ -180,12 +180,15 @@ ch9_ablation:              # Why Chapter 9's agents collide: ch9 with some keys 
   cases: [case1, case4]
   seeds: [0, 1, 2]
   window: 25               # ours: moving average (episodes) for the best and the late training reward
-  chosen: today            # the setup the later chapters take (see thesis_tables.md, Chapter 9 ablation)
-  variants:                # each a nested mapping of ch9 keys (D9.11-D9.13)
-    today: {}                                                  # as params.yaml's ch9
-    bound: {env: {action_bound: 1.0}}                          # qdot* within +-1 rad/s (D9.11)
-    bound_height: {env: {action_bound: 1.0}, scene: {path_z: 0.875}}   # + the path at the target's height (D9.12)
-    bound_height_contacts: {env: {action_bound: 1.0}, scene: {path_z: 0.875, obstacle_contacts: true}}   # + a respondable sphere (D9.13)
+  chosen: bound_height_lrdecay   # the variant ch9 is (checked); see thesis_tables.md, Chapter 9 ablation
+  variants:                # each a nested mapping of ch9 keys, relative to ch9 above (D9.11-D9.15)
+    today:                 # the setup before the ablation: full-speed bound, path 0.175 m above the line, constant eta
+      {env: {action_bound: speed_limits}, scene: {path_z: 1.05}, naf: {learning_rate_final: null}}
+    bound: {scene: {path_z: 1.05}, naf: {learning_rate_final: null}}          # + qdot* within +-1 rad/s
+    bound_height: {naf: {learning_rate_final: null}}                          # + the path at the target's height
+    bound_height_contacts: {scene: {obstacle_contacts: true}, naf: {learning_rate_final: null}}   # + a respondable sphere
+    bound_height_lrdecay: {}                                                  # + eta decaying linearly to 1e-5 (ch9)
+    lrdecay: {env: {action_bound: speed_limits}, scene: {path_z: 1.05}}       # today + the decay alone
 
 ch10:                      # Chapter 10: transfer learning; training settings are ch9's
   seeds: [0, 1, 2]         # source run case3_s<seed> -> target seed <seed>

@@ -186,7 +186,9 @@ def test_cell_metrics_and_section_render(tmp_path):
     assert cell["collided_share"]["mean"] == pytest.approx(0.25)
     assert cell["late_minus_best"]["mean"] < -2e4
     assert cell["diagnostics"]["mu_saturated"] == {"at_best": 0.0, "late": 0.5}
+    setup = {"env": {"n_steps": 60, "action_bound": 1.0}, "naf": {"learning_rate": 1e-3}, "scene": {}}
     m = {"cases": ["case1"], "seeds": [0, 1], "window": 5, "chosen": "today", "episodes": 60, "n_sims": 4,
+         "chosen_setup": setup,
          "variants": {"today": {"case1": cell}}, "overrides": {"today": {}}, "not_run": ["bound/case1"],
          "supported": "today"}
     thesis = yaml.safe_load((ROOT / "data/reference/thesis_values.yaml").read_text())["table_9_2"]
@@ -195,4 +197,9 @@ def test_cell_metrics_and_section_render(tmp_path):
     assert "Not yet run (a seed missing): bound/case1." in text
     assert "The ablation supports `today`" in text
     m["supported"] = "bound"
-    assert "is still `today`: their results predate" in "\n".join(A.ablation_section(m, thesis))
+    assert "but `ch9` of params.yaml, which Chapters 9-13 train with, is `today`" in "\n".join(A.ablation_section(m, thesis))
+    same = {"hyperparameters": {"env": setup["env"], "naf": setup["naf"]}}
+    older = {"hyperparameters": {"env": {"n_steps": 60}, "naf": {"learning_rate": 1e-3}}}
+    assert "trained before" not in "\n".join(A.ablation_section(m, thesis, same))
+    text = "\n".join(A.ablation_section(m, thesis, older))
+    assert "trained before this setup: their recorded settings differ in env.action_bound" in text

@@ -145,7 +145,7 @@
 - id: D9.4
   topic: Scene placement (Figure 9.3)
   thesis: "Line 2.25 x 0.4 m at 0.875 m height in front of the robot; obstacle path of 2.25 m between robot and target; no coordinates."
-  choice: "Line centre at x = 0.95 m; obstacle path along y at x = 0.55 m, z = 1.05 m, passing under the home forearm; deterministic obstacle starts at the -y end."
+  choice: "Line centre at x = 0.95 m; obstacle path along y at x = 0.55 m, at the line's height z = 0.875 m since the ablation (D9.12; before it 1.05 m, passing under the home forearm); deterministic obstacle starts at the -y end."
   params: [ch9.scene.line_x, ch9.scene.path_x, ch9.scene.path_z]
 - id: D9.5
   topic: Random obstacle motion (Cases 2, 4)
@@ -155,7 +155,7 @@
 - id: D9.6
   topic: Exploration noise (Table 9.1)
   thesis: "Ornstein-Uhlenbeck, scale 1, decay factor 0.01; the decay law and the OU parameters are not given."
-  choice: "scale_e = (1 - 0.01)^e at episode e; OU theta = 0.15, sigma = 0.2 (DDPG paper), dt = 1 control step, in the scaled action space [-1, 1] (mapped to +- the joint speed limits)."
+  choice: "scale_e = (1 - 0.01)^e at episode e; OU theta = 0.15, sigma = 0.2 (DDPG paper), dt = 1 control step, in the scaled action space [-1, 1] (mapped to +- the action bound, D9.11)."
   params: [ch9.naf.noise_scale, ch9.naf.noise_decay, ch9.naf.noise_theta, ch9.naf.noise_sigma]
 - id: D9.7
   topic: NAF network and batch (Algorithm 2)
@@ -180,7 +180,7 @@
 - id: D9.11
   topic: The bound on the action qdot* (Sec 9.2.2, Eq 9.5)
   thesis: "The action is the vector of joint-velocity references qdot*; no bound on it is given (a TensorFlow NAF feeds its tanh mu, in [-1, 1], to the simulator as it is)."
-  choice: "ch9.env.action_bound: 'speed_limits' maps mu's [-1, 1] to each joint's maximum speed (2.0-7.5 rad/s on the Comau); a number (or one per joint) bounds qdot* there instead, never above a joint's speed. ch9_ablation compares +-1 rad/s (mu read as rad/s) with the speed limits. The same key bounds the UR5 (ch12.env) and the VT6 (which takes ch9.env), each capped by its own speeds."
+  choice: "ch9.env.action_bound: 1.0 rad/s since the ablation (mu's [-1, 1] read as rad/s; the planner mode of Algorithm 3 keeps to it too); 'speed_limits' maps [-1, 1] to each joint's maximum speed (2.0-7.5 rad/s on the Comau), as before the ablation; a bound is never above a joint's speed. ch9_ablation compares the two. The same key bounds the UR5 (ch12.env) and the VT6 (which takes ch9.env), each capped by its own speeds."
   params: [ch9.env.action_bound, ch12.env.action_bound]
 - id: D9.12
   topic: Height of the obstacle's path (Secs 9.2.3, 9.3, 10.2)
@@ -197,6 +197,11 @@
   thesis: "One setup, no ablation; converged R is the mean after episode 300 and the tests use 'the trained agent'."
   choice: "ch9_ablation trains each variant (ch9 with some keys replaced) on Cases 1 and 4 with seeds 0-2 at 550 episodes and tests the final policy (not an earlier checkpoint) on Chapter 9's 30 test scenes. The variant the ablation supports is computed: the fewest test simulations with a collision over both cases, ties to the lower mean RMS(d_t); ch9_ablation.chosen names the variant ch9 is (checked), and the report says whether the two agree."
   params: [ch9_ablation]
+- id: D9.15
+  topic: The learning rate over a training (Table 9.1)
+  thesis: "Learning rate eta = 0.001 'for stochastic gradient descent'; whether it is constant is not said. The loss 'steers towards zero towards the end of the exploration phase'."
+  choice: "ch9.naf.learning_rate_final: eta falls linearly from 1e-3 at the first update to 1e-5 at the last (SB3 schedule of the remaining progress). With a constant 1e-3 the TD loss grows 50-250x once the exploration noise is below a few per cent and the policy collapses late (ch9_ablation: bound_height against bound_height_lrdecay); the decaying rate keeps the loss flat and the late policy avoiding. null restores a constant eta."
+  params: [ch9.naf.learning_rate_final]
 - id: D10.1
   topic: Transfer learning setup (Sec 10.1)
   thesis: "Model transfer loads the learned Q parameters (Algorithm 2, line 1); experience transfer initialises the replay buffer with the previous training's quadruplets (line 3); one training per variant."

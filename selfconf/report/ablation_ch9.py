@@ -114,7 +114,10 @@ def ablation_metrics(p: Params) -> tuple[dict, dict]:
                 continue
             cells.setdefault(variant, {})[case] = cell_metrics(runs)
             curves.setdefault(variant, {})[case] = rows
+    chosen = variant_cfg(p, ab.chosen)
     metrics = {"cases": list(ab.cases), "seeds": list(ab.seeds), "window": ab.window, "chosen": ab.chosen,
+               "chosen_setup": {"env": chosen.env.model_dump(), "naf": chosen.naf.model_dump(),
+                                "scene": chosen.scene.model_dump()},
                "episodes": p.ch9.episodes, "n_sims": p.ch9.eval.n_sims, "variants": cells,
                "overrides": {v: ab.variants[v] for v in ab.variants}, "not_run": not_run,
                "supported": supported_variant(cells, list(ab.cases))}
@@ -166,8 +169,28 @@ def _ci(d: dict, digits: str = ".3g", scale: float = 1.0) -> str:
     return f"{scale * d['mean']:{digits}} [{scale * lo:{digits}}, {scale * hi:{digits}}]"
 
 
-def ablation_section(m: dict, thesis: dict) -> list[str]:
-    """The thesis_tables.md section: one row per variant and case, then the choice and its reason."""
+def trained_with(m: dict, ch9_metrics: dict | None) -> str | None:
+    """None when ``metrics/ch9.json`` was trained with the chosen setup (its recorded env and NAF
+    settings equal the chosen variant's), else a sentence saying they predate it."""
+    if ch9_metrics is None:
+        return None
+    import json
+
+    rec = ch9_metrics.get("hyperparameters", {})
+    want = {k: json.loads(json.dumps(m["chosen_setup"][k])) for k in ("env", "naf")}
+    differ = []
+    for part in ("env", "naf"):
+        got = rec.get(part, {})
+        differ += [f"{part}.{key}" for key in sorted(set(want[part]) | set(got)) if want[part].get(key) != got.get(key)]
+    if not differ:
+        return None
+    return ("The committed Chapter 9-13 results (metrics/ch9.json onwards) were trained before this setup: "
+            f"their recorded settings differ in {', '.join(differ)}; their re-run with it is pending.")
+
+
+def ablation_section(m: dict, thesis: dict, ch9_metrics: dict | None = None) -> list[str]:
+    """The thesis_tables.md section: one row per variant and case, then the choice and its reason;
+    ``ch9_metrics`` (``metrics/ch9.json``) tells whether the committed chapters used the choice."""
     from selfconf.report.thesis_tables import table
 
     out = ["## Chapter 9 ablation: why the agent collides", "",
@@ -204,7 +227,10 @@ def ablation_section(m: dict, thesis: dict) -> list[str]:
                    "train with it.")
     else:
         out.append(f"The ablation supports `{sup}` {rule}, but `ch9` of params.yaml, which Chapters 9-13 train "
-                   f"with, is still `{chosen}`: their results predate the ablation's choice.")
+                   f"with, is `{chosen}`.")
+    stale = trained_with(m, ch9_metrics)
+    if stale:
+        out += ["", stale]
     return out + [""]
 
 

@@ -230,7 +230,11 @@ def chapter_9_ablation_section(thesis_values: dict, metrics: Metrics) -> list[st
     except MissingMetrics:
         return ["## Chapter 9 ablation: why the agent collides", "",
                 "not yet run (`ch9_ablation.json` not produced yet)", ""]
-    return ablation_section(data, thesis_values["table_9_2"])
+    try:
+        ch9 = metrics.get("ch9")
+    except MissingMetrics:
+        ch9 = None
+    return ablation_section(data, thesis_values["table_9_2"], ch9)
 
 
 def chapter_6_section(metrics: Metrics) -> list[str]:
