@@ -10,7 +10,9 @@ The update is :meth:`NAF.train`; the networks are in :mod:`selfconf.rl.policies`
 
 from __future__ import annotations
 
+import copy
 import math
+import random
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -99,6 +101,13 @@ class NAF(OffPolicyAlgorithm):
         network, updated from every sampled minibatch (Algorithm 2's "normalize the mini batch")
     :param max_grad_norm: gradient-norm clipping bound (10, SB3's DQN default)
     :param loss: "mse" (Eq 3.15, default) or "smooth_l1" (Huber)
+    :param n_members: K > 1 trains a population of K independent agents in lockstep on a VecEnv of
+        K environments: member k acts on env k, with its own network, target network, input
+        normaliser, replay-buffer column (``buffer_size`` transitions each), minibatch, gradient-norm
+        clip and noise stream (``learning_starts`` counts each member's own steps). One batched
+        update serves all members; the loss is the sum of the members' losses, so their gradients
+        never mix (Adam is elementwise). :meth:`export_member` gives member k as an ordinary NAF.
+        K = 1 (default) is the single agent.
     :param log_diagnostics: accumulate, per gradient step, what shows a diverging NAF (the mean
         of V(x) and of the target y, the share of mu's components within 1% of the action bound,
         the share of L's diagonal at its clamps, the trace of P, the pre-clip gradient norm);
@@ -138,6 +147,7 @@ class NAF(OffPolicyAlgorithm):
         normalize_input: bool = True,
         max_grad_norm: float = 10.0,
         loss: str = "mse",
+        n_members: int = 1,
         log_diagnostics: bool = False,
         replay_buffer_class: type[ReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
@@ -158,12 +168,20 @@ class NAF(OffPolicyAlgorithm):
         policy_kwargs = dict(policy_kwargs or {})
         if policy_kwargs.setdefault("normalize_input", normalize_input) != normalize_input:
             raise ValueError("normalize_input given twice with different values (argument and policy_kwargs)")
+        n_members = int(n_members)
+        if n_members < 1:
+            raise ValueError(f"n_members must be >= 1 (got {n_members})")
+        if policy_kwargs.setdefault("n_members", n_members) != n_members:
+            raise ValueError("n_members given twice with different values (argument and policy_kwargs)")
+        if n_members > 1 and n_steps != 1:
+            raise ValueError("a population (n_members > 1) uses 1-step returns (n_steps=1)")
+        # SB3 counts transitions over all environments: K members of buffer_size / learning_starts each.
         super().__init__(
             policy,
             env,
             learning_rate,
-            buffer_size,
-            learning_starts,
+            buffer_size * n_members,
+            learning_starts * n_members,
             batch_size,
             tau,
             gamma,
@@ -190,16 +208,22 @@ class NAF(OffPolicyAlgorithm):
         self.normalize_input = bool(normalize_input)
         self.max_grad_norm = float(max_grad_norm)
         self.loss = loss
+        self.n_members = n_members
         self.log_diagnostics = bool(log_diagnostics)
         self._diag_sums: dict[str, float] = {}
         self._diag_n = 0
         #: Mean loss of the last ``train()`` call (nan before any), for per-episode loss callbacks.
         self.last_train_loss = float("nan")
+        #: The same per member (K values; a population's ``last_train_loss`` is their mean).
+        self.last_train_losses = np.full(n_members, np.nan)
         if _init_setup_model:
             self._setup_model()
 
     def _setup_model(self) -> None:
         super()._setup_model()
+        if self.n_members > 1 and self.n_envs != self.n_members:
+            raise ValueError(f"a population of {self.n_members} members needs a VecEnv of {self.n_members} "
+                             f"environments (one each), got {self.n_envs}")
         self._create_aliases()
         if isinstance(self.action_noise, str):
             dim = int(np.prod(self.action_space.shape))
@@ -247,6 +271,8 @@ class NAF(OffPolicyAlgorithm):
 
     def train(self, gradient_steps: int, batch_size: int = 128) -> None:
         """``gradient_steps`` NAF updates (Algorithm 2's inner loop), each followed by the soft target update."""
+        if self.n_members > 1:
+            return self._train_population(gradient_steps, batch_size)
         self.policy.set_training_mode(True)
         self._update_learning_rate(self.policy.optimizer)
         loss_fn = F.mse_loss if self.loss == "mse" else F.smooth_l1_loss
@@ -279,11 +305,137 @@ class NAF(OffPolicyAlgorithm):
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
         self.logger.record("train/loss", self.last_train_loss)
 
+    def sample_members(self, batch_size: int) -> tuple[th.Tensor, ...]:
+        """Member k's minibatch from column k of the replay buffer, for every k: (obs, actions,
+        next_obs, dones, rewards), each (K, B, ...); indices uniform over the stored steps."""
+        rb = self.replay_buffer
+        upper = rb.buffer_size if rb.full else rb.pos
+        k = self.n_members
+        idx = np.random.randint(0, upper, size=(k, batch_size))
+        col = np.arange(k)[:, None]
+
+        def t(a: np.ndarray) -> th.Tensor:
+            return th.as_tensor(a, device=self.device)
+
+        dones = rb.dones[idx, col] * (1 - rb.timeouts[idx, col])
+        return (t(rb.observations[idx, col]).float(), t(rb.actions[idx, col]).float(),
+                t(rb.next_observations[idx, col]).float(), t(dones[..., None]).float(),
+                t(rb.rewards[idx, col][..., None]).float())
+
+    def _clip_member_grads(self) -> th.Tensor:
+        """Each member's gradient-norm clip at ``max_grad_norm`` (torch's clip_grad_norm_ per member);
+        returns the K pre-clip norms."""
+        grads = [p.grad for p in self._params if p.grad is not None]
+        k = self.n_members
+        norms = th.stack([g.reshape(k, -1).square().sum(1) for g in grads]).sum(0).sqrt()
+        coef = (self.max_grad_norm / (norms + 1e-6)).clamp(max=1.0)
+        for g in grads:
+            g.mul_(coef.reshape(k, *([1] * (g.dim() - 1))))
+        return norms
+
+    def _train_population(self, gradient_steps: int, batch_size: int) -> None:
+        """:meth:`train` for K members: one batched update, the sum of the members' losses."""
+        self.policy.set_training_mode(True)
+        self._update_learning_rate(self.policy.optimizer)
+        elementwise = F.mse_loss if self.loss == "mse" else F.smooth_l1_loss
+        losses = []
+        for _ in range(gradient_steps):
+            obs, actions, next_obs, dones, rewards = self.sample_members(batch_size)
+            if self.normalize_input:
+                self.q_net.update_normalizer(obs)
+                self.q_net_target.copy_normalizer_from(self.q_net)
+            with th.no_grad():
+                target = naf_td_target(rewards, dones, self.q_net_target.value(next_obs), self.gamma, self.reward_scale)
+            v, mu, l_mat = self.q_net(obs)
+            q = v + self.q_net.advantage_from(mu, l_mat, actions)
+            member_loss = elementwise(q, target, reduction="none").mean(dim=(1, 2))  # (K,)
+            self.policy.optimizer.zero_grad(set_to_none=True)
+            member_loss.sum().backward()
+            grad_norm = self._clip_member_grads()
+            self.policy.optimizer.step()
+            if self.log_diagnostics:
+                self._add_diagnostics(v, mu, l_mat, target, grad_norm)
+            self.soft_update()
+            losses.append(member_loss.detach())
+        self._n_updates += gradient_steps
+        if losses:
+            self.last_train_losses = th.stack(losses).mean(0).numpy()
+            self.last_train_loss = float(self.last_train_losses.mean())
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        self.logger.record("train/loss", self.last_train_loss)
+
+    def export_member(self, k: int) -> "NAF":
+        """Member ``k`` of a population as an ordinary single-agent NAF: its network and target
+        network, Adam state, replay-buffer column, noise stream and step counters. It saves and
+        loads like any NAF; its greedy actions equal the population's member k (to float rounding:
+        batched and single matmuls sum in different orders)."""
+        K = self.n_members
+        if K == 1:
+            raise ValueError("export_member needs a population (n_members > 1)")
+        if not 0 <= k < K:
+            raise IndexError(f"member {k} of a population of {K}")
+        noise = self.action_noise
+        if isinstance(noise, VectorizedActionNoise):
+            noise = noise.noises[k]
+        single = NAF(
+            self.policy_class, None, learning_rate=self.learning_rate, buffer_size=self.buffer_size // K,
+            learning_starts=self.learning_starts // K, batch_size=self.batch_size, tau=self.tau, gamma=self.gamma,
+            train_freq=self.train_freq, gradient_steps=self.gradient_steps, action_noise=copy.deepcopy(noise),
+            reward_scale=self.reward_scale, normalize_input=self.normalize_input, max_grad_norm=self.max_grad_norm,
+            loss=self.loss, n_members=1, log_diagnostics=self.log_diagnostics,
+            policy_kwargs={**self.policy_kwargs, "n_members": 1}, seed=self.seed, device=self.device,
+            _init_setup_model=False)
+        single.observation_space, single.action_space, single.n_envs = self.observation_space, self.action_space, 1
+        rng = (random.getstate(), np.random.get_state(), th.get_rng_state())
+        single._setup_model()  # SB3 re-seeds the global generators here: keep the caller's streams
+        random.setstate(rng[0]), np.random.set_state(rng[1]), th.set_rng_state(rng[2])
+        src, dst = self.policy, single.policy
+        dst.q_net.load_state_dict(src.q_net.member_state(k))
+        dst.q_net_target.load_state_dict(src.q_net_target.member_state(k))
+        names = {id(p): n for n, p in src.q_net.named_parameters()}
+        own = dict(dst.q_net.named_parameters())
+        for group, dgroup in zip(src.optimizer.param_groups, dst.optimizer.param_groups, strict=True):
+            dgroup["lr"] = group["lr"]
+        for p in src.q_net.parameters():  # Adam's moments and step, member k's slices
+            st = src.optimizer.state.get(p)
+            if not st:
+                continue
+            name = names[id(p)]
+            dst.optimizer.state[own[name]] = {
+                key: (src.q_net.member_tensor(name, v, k) if v.dim() else v.clone()) for key, v in st.items()}
+        rb, srb = single.replay_buffer, self.replay_buffer
+        for attr in ("observations", "next_observations", "actions", "rewards", "dones", "timeouts"):
+            getattr(rb, attr)[:] = getattr(srb, attr)[:, k : k + 1]
+        rb.pos, rb.full = srb.pos, srb.full
+        single.num_timesteps = self.num_timesteps // K
+        single._n_updates = self._n_updates
+        single._episode_num = self._episode_num // K
+        if self._last_obs is not None:
+            single._last_obs = self._last_obs[k : k + 1].copy()
+            single._last_episode_starts = self._last_episode_starts[k : k + 1].copy()
+        return single
+
     @th.no_grad()
     def _add_diagnostics(self, v: th.Tensor, mu: th.Tensor, l_mat: th.Tensor, target: th.Tensor,
                          grad_norm: th.Tensor) -> None:
         net = self.q_net
         diag = th.diagonal(l_mat, dim1=-2, dim2=-1)
+        if self.n_members > 1:  # per member: (K,) arrays
+            k = self.n_members
+
+            def per(x: th.Tensor) -> np.ndarray:
+                return x.float().reshape(k, -1).mean(1).numpy()
+
+            step = {
+                "v_mean": per(v), "target_mean": per(target), "mu_saturated": per(mu.abs() > 0.99),
+                "l_diag_at_max": per(diag >= math.exp(net.log_l_diag_max) * (1 - 1e-4)),
+                "l_diag_at_min": per(diag <= math.exp(net.log_l_diag_min) * (1 + 1e-4)),
+                "p_trace": per(l_mat.square().sum((-2, -1))), "grad_norm": grad_norm.float().numpy(),
+            }
+            for name, x in step.items():
+                self._diag_sums[name] = self._diag_sums.get(name, 0.0) + x
+            self._diag_n += 1
+            return
         step = {
             "v_mean": float(v.mean()),
             "target_mean": float(target.mean()),
@@ -298,7 +450,8 @@ class NAF(OffPolicyAlgorithm):
         self._diag_n += 1
 
     def pop_diagnostics(self) -> dict[str, float]:
-        """Means of the diagnostics (see ``log_diagnostics``) since the last call; {} if none."""
+        """Means of the diagnostics (see ``log_diagnostics``) since the last call; {} if none. A
+        population's are (K,) arrays, one value per member."""
         n, sums = self._diag_n, self._diag_sums
         self._diag_sums, self._diag_n = {}, 0
         return {k: x / n for k, x in sorted(sums.items())} if n else {}

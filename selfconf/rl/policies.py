@@ -22,6 +22,38 @@ from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
 
 
+class EnsembleLinear(nn.Module):
+    """K independent linear layers evaluated as one batched matmul: input (K, B, in), output
+    (K, B, out). ``weight`` is (K, in, out), ``bias`` (K, 1, out); each member is initialised as
+    ``nn.Linear`` is (uniform in +-1/sqrt(in))."""
+
+    def __init__(self, n_members: int, in_features: int, out_features: int) -> None:
+        super().__init__()
+        self.n_members, self.in_features, self.out_features = int(n_members), int(in_features), int(out_features)
+        self.weight = nn.Parameter(th.empty(self.n_members, self.in_features, self.out_features))
+        self.bias = nn.Parameter(th.empty(self.n_members, 1, self.out_features))
+        bound = 1.0 / math.sqrt(self.in_features)
+        nn.init.uniform_(self.weight, -bound, bound)
+        nn.init.uniform_(self.bias, -bound, bound)
+
+    def forward(self, x: th.Tensor) -> th.Tensor:
+        return th.baddbmm(self.bias, x, self.weight)
+
+    def columns(self, x: th.Tensor, cols: slice) -> th.Tensor:
+        """The outputs ``cols`` only."""
+        return th.baddbmm(self.bias[..., cols], x, self.weight[..., cols])
+
+    def member(self, k: int) -> tuple[th.Tensor, th.Tensor]:
+        """Member ``k`` as ``nn.Linear`` holds it: (weight (out, in), bias (out,))."""
+        return self.weight[k].T, self.bias[k, 0]
+
+
+def _columns(layer: nn.Module, x: th.Tensor, cols: slice) -> th.Tensor:
+    if isinstance(layer, EnsembleLinear):
+        return layer.columns(x, cols)
+    return nn.functional.linear(x, layer.weight[cols], layer.bias[cols])
+
+
 class NAFNetwork(nn.Module):
     """MLP on the (optionally normalised) observation, with heads V, mu and L.
 
@@ -52,6 +84,9 @@ class NAFNetwork(nn.Module):
     :param l_offdiag_max: bound of |L_ij|, i > j
     :param norm_eps: added to the variance before the square root
     :param shared_trunk: one trunk for V, mu and L (True) or one each (False)
+    :param n_members: K > 1 holds K independent networks (a population) in :class:`EnsembleLinear`
+        layers: inputs and outputs then carry a leading member axis, (K, B, ...), and each member
+        has its own normaliser statistics. K = 1 is the single network (``nn.Linear`` layers).
     """
 
     def __init__(
@@ -67,8 +102,12 @@ class NAFNetwork(nn.Module):
         l_offdiag_max: float = 1e2,
         norm_eps: float = 1e-8,
         shared_trunk: bool = True,
+        n_members: int = 1,
     ) -> None:
         super().__init__()
+        if int(n_members) < 1:
+            raise ValueError(f"n_members must be >= 1 (got {n_members})")
+        self.n_members = k_members = int(n_members)
         if not 0 < l_diag_min < l_diag_max:
             raise ValueError(f"need 0 < l_diag_min < l_diag_max (got {l_diag_min}, {l_diag_max})")
         self.obs_dim = int(obs_dim)
@@ -82,30 +121,34 @@ class NAFNetwork(nn.Module):
 
         self.shared_trunk = bool(shared_trunk)
 
+        def linear(i: int, o: int) -> nn.Module:
+            return nn.Linear(i, o) if k_members == 1 else EnsembleLinear(k_members, i, o)
+
         def mlp() -> tuple[nn.Sequential, int]:
             layers: list[nn.Module] = []
             last = self.obs_dim
             for width in net_arch:
-                layers += [nn.Linear(last, int(width)), activation_fn()]
+                layers += [linear(last, int(width)), activation_fn()]
                 last = int(width)
             return nn.Sequential(*layers), last
 
         self.n_tril = n * (n + 1) // 2
         if self.shared_trunk:
             self.trunk, last = mlp()
-            self.head = nn.Linear(last, 1 + n + self.n_tril)
+            self.head = linear(last, 1 + n + self.n_tril)
         else:  # V, mu, L in this order
             parts = [mlp() for _ in range(3)]
             self.trunks = nn.ModuleList(t for t, _ in parts)
-            self.heads = nn.ModuleList(nn.Linear(w, k) for (_, w), k in zip(parts, (1, n, self.n_tril)))
+            self.heads = nn.ModuleList(linear(w, k) for (_, w), k in zip(parts, (1, n, self.n_tril)))
 
         rows, cols = th.tril_indices(n, n)
         self.register_buffer("tril_rows", rows, persistent=False)
         self.register_buffer("tril_cols", cols, persistent=False)
         self.register_buffer("tril_is_diag", rows == cols, persistent=False)
-        self.register_buffer("obs_mean", th.zeros(self.obs_dim, dtype=th.float64))
-        self.register_buffer("obs_var", th.ones(self.obs_dim, dtype=th.float64))
-        self.register_buffer("obs_count", th.zeros((), dtype=th.float64))
+        members = () if k_members == 1 else (k_members,)
+        self.register_buffer("obs_mean", th.zeros(*members, self.obs_dim, dtype=th.float64))
+        self.register_buffer("obs_var", th.ones(*members, self.obs_dim, dtype=th.float64))
+        self.register_buffer("obs_count", th.zeros(members, dtype=th.float64))
 
     # ---------------------------------------------------------------- normalisation
     def normalize(self, obs: th.Tensor) -> th.Tensor:
@@ -114,24 +157,53 @@ class NAFNetwork(nn.Module):
             return obs
         mean = self.obs_mean.to(obs.dtype)
         std = th.sqrt(self.obs_var + self.norm_eps).to(obs.dtype)
+        if self.n_members > 1:  # (K, dim) statistics over (K, B, dim) observations
+            mean, std = mean.unsqueeze(-2), std.unsqueeze(-2)
         return ((obs - mean) / std).clamp(-self.obs_clip, self.obs_clip)
 
     @th.no_grad()
     def update_normalizer(self, obs: th.Tensor) -> None:
-        """Merge a batch of observations into the running mean / variance (Chan et al. parallel update)."""
-        batch = obs.reshape(-1, self.obs_dim).to(th.float64)
-        b = batch.shape[0]
-        if b == 0:
-            return
-        b_mean = batch.mean(0)
-        b_var = batch.var(0, unbiased=False)
-        count = self.obs_count
+        """Merge a batch of observations into the running mean / variance (Chan et al. parallel
+        update); with K members ``obs`` is (K, B, dim) and member k merges its own rows."""
+        if self.n_members > 1:
+            batch = obs.reshape(self.n_members, -1, self.obs_dim).to(th.float64)
+            b = batch.shape[1]
+            if b == 0:
+                return
+            b_mean, b_var = batch.mean(1), batch.var(1, unbiased=False)
+            count = self.obs_count.unsqueeze(-1)
+        else:
+            batch = obs.reshape(-1, self.obs_dim).to(th.float64)
+            b = batch.shape[0]
+            if b == 0:
+                return
+            b_mean = batch.mean(0)
+            b_var = batch.var(0, unbiased=False)
+            count = self.obs_count
         total = count + b
         delta = b_mean - self.obs_mean
         self.obs_mean.add_(delta * (b / total))
         m2 = self.obs_var * count + b_var * b + delta.square() * (count * b / total)
         self.obs_var.copy_(m2 / total)
-        self.obs_count.copy_(total)
+        self.obs_count.copy_(total.reshape(self.obs_count.shape))
+
+    def member_tensor(self, name: str, t: th.Tensor, k: int) -> th.Tensor:
+        """Member ``k``'s slice of a tensor shaped like parameter or buffer ``name`` (e.g. an Adam
+        moment), in the single network's layout."""
+        module_name, _, attr = name.rpartition(".")
+        if module_name and isinstance(self.get_submodule(module_name), EnsembleLinear):
+            return (t[k].T if attr == "weight" else t[k, 0]).contiguous().clone()
+        return t[k].clone()
+
+    @th.no_grad()
+    def member_state(self, k: int) -> dict[str, th.Tensor]:
+        """Member ``k`` of a population as the ``state_dict`` of a single network (K = 1) built with
+        the same arguments: weights transposed to ``nn.Linear``'s layout, its own normaliser."""
+        if self.n_members == 1:
+            raise ValueError("member_state needs a population (n_members > 1)")
+        if not 0 <= k < self.n_members:
+            raise IndexError(f"member {k} of a population of {self.n_members}")
+        return {name: self.member_tensor(name, t, k) for name, t in self.state_dict().items()}
 
     @th.no_grad()
     def copy_normalizer_from(self, other: "NAFNetwork") -> None:
@@ -152,7 +224,7 @@ class NAFNetwork(nn.Module):
         if not self.shared_trunk:
             return self.heads[i](self.trunks[i](x))
         rows = slice(0, 1) if i == 0 else slice(1, 1 + self.action_dim)
-        return nn.functional.linear(self.trunk(x), self.head.weight[rows], self.head.bias[rows])
+        return _columns(self.head, self.trunk(x), rows)
 
     def l_from_entries(self, z: th.Tensor) -> th.Tensor:
         """Lower-triangular L (B, n, n) from the n(n+1)/2 raw head outputs ``z`` (B, n(n+1)/2)."""
@@ -162,17 +234,18 @@ class NAFNetwork(nn.Module):
             z.clamp(-self.l_offdiag_max, self.l_offdiag_max),
         )
         n = self.action_dim
-        l_mat = z.new_zeros(z.shape[0], n, n)
-        l_mat[:, self.tril_rows, self.tril_cols] = entries
+        l_mat = z.new_zeros(*z.shape[:-1], n, n)
+        l_mat[..., self.tril_rows, self.tril_cols] = entries
         return l_mat
 
     def forward(self, obs: th.Tensor) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
-        """(V (B, 1), mu (B, n) in [-1, 1], L (B, n, n)) for flat float observations (B, obs_dim)."""
+        """(V (B, 1), mu (B, n) in [-1, 1], L (B, n, n)) for flat float observations (B, obs_dim);
+        with K members every shape has a leading K."""
         out = self._head(obs)
         n = self.action_dim
-        v = out[:, :1]
-        mu = th.tanh(out[:, 1 : 1 + n])
-        return v, mu, self.l_from_entries(out[:, 1 + n :])
+        v = out[..., :1]
+        mu = th.tanh(out[..., 1 : 1 + n])
+        return v, mu, self.l_from_entries(out[..., 1 + n :])
 
     def value(self, obs: th.Tensor) -> th.Tensor:
         """V(x) (B, 1): the maximum of Q over u (only the V head's row of the last layer is evaluated)."""
@@ -194,7 +267,7 @@ class NAFNetwork(nn.Module):
     def advantage_from(mu: th.Tensor, l_mat: th.Tensor, actions: th.Tensor) -> th.Tensor:
         """A = -1/2 ||L^T (u - mu)||^2 (B, 1), Eq 3.19 written with P = L L^T."""
         d = actions - mu
-        lt_d = (d.unsqueeze(1) @ l_mat).squeeze(1)  # row i: d_i^T L_i = (L_i^T d_i)^T
+        lt_d = (d.unsqueeze(-2) @ l_mat).squeeze(-2)  # row i: d_i^T L_i = (L_i^T d_i)^T
         return -0.5 * lt_d.square().sum(-1, keepdim=True)
 
     def advantage(self, obs: th.Tensor, actions: th.Tensor) -> th.Tensor:
@@ -224,6 +297,8 @@ class NAFPolicy(BasePolicy):
     :param l_diag_max: upper bound of L's diagonal
     :param l_offdiag_max: bound of L's off-diagonal entries
     :param shared_trunk: one trunk for V, mu and L, or one each (see ``NAFNetwork``)
+    :param n_members: a population of K independent networks (see ``NAFNetwork``); observation k
+        of a batch of K goes to member k
     :param optimizer_class: optimiser (Adam; Algorithm 2 leaves the gradient method open)
     :param optimizer_kwargs: extra optimiser arguments besides the learning rate (Adam gets
         ``fused=True`` unless ``fused`` or ``foreach`` is given)
@@ -246,6 +321,7 @@ class NAFPolicy(BasePolicy):
         l_diag_max: float = 1e2,
         l_offdiag_max: float = 1e2,
         shared_trunk: bool = True,
+        n_members: int = 1,
         optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
         optimizer_kwargs: dict[str, Any] | None = None,
         normalize_images: bool = True,
@@ -273,6 +349,7 @@ class NAFPolicy(BasePolicy):
             l_diag_max=l_diag_max,
             l_offdiag_max=l_offdiag_max,
             shared_trunk=shared_trunk,
+            n_members=n_members,
         )
         self._build(lr_schedule)
 
@@ -297,7 +374,13 @@ class NAFPolicy(BasePolicy):
         return self._predict(obs, deterministic=deterministic)
 
     def _predict(self, observation: PyTorchObs, deterministic: bool = True) -> th.Tensor:
-        return self.q_net.greedy_action(self.flat_obs(observation))
+        obs = self.flat_obs(observation)
+        k = self.q_net.n_members
+        if k == 1:
+            return self.q_net.greedy_action(obs)
+        if obs.shape[0] != k:
+            raise ValueError(f"a population of {k} members acts on {k} observations (one each), got {obs.shape[0]}")
+        return self.q_net.greedy_action(obs.unsqueeze(1)).squeeze(1)
 
     def set_training_mode(self, mode: bool) -> None:
         """Train/eval mode of the online network; the target network stays in eval mode."""
@@ -318,6 +401,7 @@ class NAFPolicy(BasePolicy):
                 l_diag_max=kw["l_diag_max"],
                 l_offdiag_max=kw["l_offdiag_max"],
                 shared_trunk=kw["shared_trunk"],
+                n_members=kw["n_members"],
                 optimizer_class=self.optimizer_class,
                 optimizer_kwargs=self.optimizer_kwargs,
             )

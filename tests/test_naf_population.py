@@ -1,0 +1,157 @@
+"""Population NAF (``NAF(n_members=K)``): K independent agents trained in lockstep by one batched
+update; member k exports as an ordinary single-agent NAF."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch as th
+from stable_baselines3.common.env_util import make_vec_env
+from torch.nn import functional as F
+
+from selfconf.rl import NAF, NAFNetwork
+from selfconf.rl.naf import naf_td_target
+
+TINY = {"net_arch": [16, 16]}
+
+
+def _population(k=3, seed=0, **kw):
+    env = make_vec_env("Pendulum-v1", n_envs=k, seed=seed)
+    kw.setdefault("learning_starts", 40)
+    kw.setdefault("batch_size", 16)
+    return NAF("MlpPolicy", env, seed=seed, n_members=k, policy_kwargs=TINY, buffer_size=2000, **kw)
+
+
+def _single_nets(model):
+    """Each member's network as a K = 1 NAFNetwork (online, target)."""
+    out = []
+    for k in range(model.n_members):
+        kw = {**model.policy.net_kwargs, "n_members": 1}
+        net, tgt = NAFNetwork(**kw), NAFNetwork(**kw)
+        net.load_state_dict(model.q_net.member_state(k))
+        tgt.load_state_dict(model.q_net_target.member_state(k))
+        out.append((net, tgt))
+    return out
+
+
+def test_population_loss_is_the_sum_of_member_losses():
+    model = _population().learn(120)
+    obs, actions, next_obs, dones, rewards = model.sample_members(16)
+    with th.no_grad():
+        target = naf_td_target(rewards, dones, model.q_net_target.value(next_obs), model.gamma, model.reward_scale)
+        q = model.q_net.q_value(obs, actions)
+        pop = F.mse_loss(q, target, reduction="none").mean(dim=(1, 2)).sum()
+        singles = []
+        for k, (net, tgt) in enumerate(_single_nets(model)):
+            y = naf_td_target(rewards[k], dones[k], tgt.value(next_obs[k]), model.gamma, model.reward_scale)
+            singles.append(F.mse_loss(net.q_value(obs[k], actions[k]), y))
+    assert float(pop) == pytest.approx(float(sum(singles)), rel=1e-5)
+
+
+def test_member_gradients_ignore_the_other_members_data():
+    model = _population(k=3).learn(80)
+    obs, actions, next_obs, dones, rewards = model.sample_members(16)
+
+    def grads(o):
+        model.policy.optimizer.zero_grad(set_to_none=True)
+        q = model.q_net.q_value(o, actions)
+        F.mse_loss(q, th.zeros_like(q), reduction="none").mean(dim=(1, 2)).sum().backward()
+        return [p.grad[0].clone() for p in model.q_net.parameters()]  # member 0's slices
+
+    before = grads(obs)
+    other = obs.clone()
+    other[1:] = th.randn_like(other[1:]) * 10  # members 1 and 2 see other data
+    after = grads(other)
+    for a, b in zip(before, after):
+        assert th.equal(a, b)
+
+
+def test_per_member_gradient_clip():
+    model = _population(k=2, max_grad_norm=0.5).learn(60)
+    obs, actions, *_ = model.sample_members(16)
+    model.policy.optimizer.zero_grad(set_to_none=True)
+    q = model.q_net.q_value(obs, actions)
+    scale = th.tensor([1.0, 1e4]).reshape(2, 1, 1)  # member 1's loss is huge, member 0's small
+    (F.mse_loss(q, th.zeros_like(q), reduction="none") * scale).mean(dim=(1, 2)).sum().backward()
+    raw = [p.grad.clone() for p in model.q_net.parameters()]
+    norms = model._clip_member_grads()
+    clipped = [p.grad for p in model.q_net.parameters()]
+    member_norm = lambda gs, k: float(th.sqrt(sum(g[k].square().sum() for g in gs)))  # noqa: E731
+    assert member_norm(raw, 0) == pytest.approx(float(norms[0]), rel=1e-5)
+    assert member_norm(clipped, 1) == pytest.approx(0.5, rel=1e-4)  # clipped to the bound
+    if member_norm(raw, 0) < 0.5:
+        assert all(th.equal(r[0], c[0]) for r, c in zip(raw, clipped))  # member 0 untouched
+
+
+def test_export_member_acts_loads_and_keeps_its_column(tmp_path):
+    model = _population(k=3, log_diagnostics=True).learn(150)
+    diag = model.pop_diagnostics()
+    assert diag["v_mean"].shape == (3,)
+    obs = np.stack([model.observation_space.sample() for _ in range(3)])
+    pop_actions, _ = model.predict(obs, deterministic=True)
+    for k in range(3):
+        single = model.export_member(k)
+        assert single.n_members == 1 and single.buffer_size == 2000 and single.num_timesteps == 50
+        got, _ = single.predict(obs[k : k + 1], deterministic=True)
+        np.testing.assert_allclose(got[0], pop_actions[k], atol=1e-6)
+        np.testing.assert_array_equal(single.replay_buffer.observations[:50, 0], model.replay_buffer.observations[:50, k])
+        single.save(tmp_path / f"m{k}.zip")
+        single.save_replay_buffer(tmp_path / f"b{k}.pkl")
+        loaded = NAF.load(tmp_path / f"m{k}.zip")
+        loaded.load_replay_buffer(tmp_path / f"b{k}.pkl")
+        again, _ = loaded.predict(obs[k : k + 1], deterministic=True)
+        np.testing.assert_array_equal(again, got)
+        assert loaded.replay_buffer.pos == model.replay_buffer.pos
+    # member k's Adam state continues where the population's left it
+    st = model.policy.optimizer.state[next(iter(model.q_net.parameters()))]
+    st1 = single.policy.optimizer.state[next(iter(single.q_net.parameters()))]
+    assert float(st["step"]) == float(st1["step"])
+
+
+def test_population_is_deterministic_and_members_differ():
+    a, b = _population(seed=5).learn(100), _population(seed=5).learn(100)
+    for (ka, va), (kb, vb) in zip(a.policy.state_dict().items(), b.policy.state_dict().items()):
+        assert ka == kb and th.equal(va, vb), ka
+    w = a.q_net.trunk[0].weight
+    assert not th.equal(w[0], w[1])  # independent initialisations
+    acts = a.replay_buffer.actions[:100]
+    assert not np.array_equal(acts[:, 0], acts[:, 1])  # independent exploration
+
+
+def test_population_needs_one_env_per_member():
+    with pytest.raises(ValueError, match="population of 3 members needs a VecEnv of 3"):
+        NAF("MlpPolicy", make_vec_env("Pendulum-v1", n_envs=2, seed=0), n_members=3, policy_kwargs=TINY)
+
+
+def test_members_learn_the_lqr_gain_as_single_agents_do():
+    """Equal in distribution (not bit-equal: the batched matmul sums in another order): over four
+    seeds, the members' gain errors on the scalar LQR of test_naf match four single agents'."""
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from selfconf.rl import DecayingOUNoise
+    from test_naf import Lqr
+
+    gamma, s = 0.5, 1.0
+    for _ in range(200):
+        s = 1 + gamma * s - (gamma * s) ** 2 / (1 + gamma * s)
+    gain = gamma * s / (1 + gamma * s)
+    x = np.linspace(-1.5, 1.5, 7, dtype=np.float32)[:, None]
+    kw = dict(gamma=gamma, tau=0.05, learning_rate=3e-3, learning_starts=200, reward_scale=0.1, batch_size=64,
+              policy_kwargs={"net_arch": [32, 32]})
+
+    def err(u):
+        return float(np.abs(u.ravel() + gain * x.ravel()).max())
+
+    singles = []
+    for seed in range(4):
+        env = DummyVecEnv([Lqr])
+        env.seed(seed)
+        m = NAF("MlpPolicy", env, seed=seed, action_noise=DecayingOUNoise(np.zeros(1), sigma=0.3, decay=0.0, seed=seed), **kw)
+        singles.append(err(m.learn(2500).predict(x, deterministic=True)[0]))
+    env = DummyVecEnv([Lqr] * 4)
+    env.seed(0)
+    pop = NAF("MlpPolicy", env, seed=0, n_members=4,
+              action_noise=DecayingOUNoise(np.zeros(1), sigma=0.3, decay=0.0, seed=0), **kw).learn(4 * 2500)
+    members = [err(pop.export_member(k).predict(x, deterministic=True)[0]) for k in range(4)]
+    assert max(singles) < 0.15 and max(members) < 0.15, (singles, members)
+    assert abs(np.mean(members) - np.mean(singles)) < 0.05, (singles, members)
