@@ -374,15 +374,14 @@ stages:
       - ${figures_dir}/fig_9_9.png:
           cache: false
 
-  # The ablation of why the Chapter 9 agent collides (params.yaml ch9_ablation): ch9's training and
-  # tests per (variant, case, seed). Weights, training logs and test results are git-tracked;
-  # SB3's model.zip and replay buffer are written beside them but not tracked.
+  # The ablation of why the Chapter 9 agent collides (params.yaml ch9_ablation): per variant, every
+  # case x seed trained as one population of NAF agents, then Chapter 9's tests of each. Weights,
+  # training logs and test results are git-tracked; SB3's model.zip and replay buffers are written
+  # beside them but not tracked.
   ch9_ablation:
     matrix:
       variant: ${ch9_ablation.variants}
-      case: ${ch9_ablation.cases}
-      seed: ${ch9_ablation.seeds}
-    cmd: python pipeline/ch9_ablation.py --variant ${item.variant} --case ${item.case} --seed ${item.seed}
+    cmd: python pipeline/ch9_ablation.py --variant ${item.variant}
     deps:
       - pipeline/ch9_ablation.py
       - selfconf/rl/ablation.py
@@ -407,14 +406,14 @@ stages:
       - ch9.naf
       - ch9.eval.n_sims
       - ch9.eval.seed_offset
-      - ch9.cases.${item.case}
+      - ch9.cases
+      - ch9_ablation.cases
+      - ch9_ablation.seeds
       - ch9_ablation.variants.${item.variant}
     outs:
-      - ${data_dir}/ch9_ablation/${item.variant}/train/${item.case}_s${item.seed}:
+      - ${data_dir}/ch9_ablation/${item.variant}/train:
           cache: false
-      - ${data_dir}/ch9_ablation/${item.variant}/eval/${item.case}_s${item.seed}.json:
-          cache: false
-      - ${data_dir}/ch9_ablation/${item.variant}/eval/${item.case}_s${item.seed}.npz:
+      - ${data_dir}/ch9_ablation/${item.variant}/eval:
           cache: false
 
   ch9_ablation_summary:

@@ -203,3 +203,39 @@ def test_cell_metrics_and_section_render(tmp_path):
     assert "trained before" not in "\n".join(A.ablation_section(m, thesis, same))
     text = "\n".join(A.ablation_section(m, thesis, older))
     assert "trained before this setup: their recorded settings differ in env.action_bound" in text
+
+
+# ------------------------------------------------------------------ the variant's population
+
+
+def _smoke_params(tmp_path):
+    from conftest import merge, smoke_params_dict
+
+    return parse_params(merge(smoke_params_dict(), {"data_dir": str(tmp_path), "ch9": {"episodes": 3},
+                                                    "ch9_ablation": {"cases": ["case1", "case4"], "seeds": [0, 1]}}))
+
+
+def test_a_variant_trains_as_one_population_and_resumes_to_identical_bytes(tmp_path):
+    import filecmp
+
+    from selfconf.rl.ablation import run_paths, runs, train_variant
+    from selfconf.rl.training import BUFFER, EPISODES, MODEL, WEIGHTS, load_agent
+
+    ref, cut = _smoke_params(tmp_path / "ref"), _smoke_params(tmp_path / "cut")
+    rows = train_variant(ref, "bound_height", progress=False)
+    assert len(rows) == 4 and all(len(r) == 3 for r in rows)
+    assert rows[0][0]["reward"] != rows[1][0]["reward"]  # members explore on their own
+    part = train_variant(cut, "bound_height", progress=False, stop_after=2)
+    assert all(len(r) == 2 for r in part)
+    train_variant(cut, "bound_height", progress=False)
+    for case, seed in runs(ref):
+        a, b = run_paths(ref, "bound_height", case, seed), run_paths(cut, "bound_height", case, seed)
+        for rel in (WEIGHTS, EPISODES):
+            assert filecmp.cmp(a.train / rel, b.train / rel, shallow=False), (case, seed, rel)
+        for rel in (MODEL, BUFFER):
+            assert filecmp.cmp(a.models / rel, b.models / rel, shallow=False), (case, seed, rel)
+    # each member's weights load as an ordinary Chapter 9 run of its case
+    from selfconf.rl.ablation import variant_cfg
+
+    model, _ = load_agent(variant_cfg(ref, "bound_height"), "case4", run_paths(ref, "bound_height", "case4", 1).train / WEIGHTS)
+    assert model.n_members == 1

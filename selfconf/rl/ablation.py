@@ -1,16 +1,20 @@
 """The Chapter 9 ablation: which of the thesis' open choices make the collision-avoidance agent
 collide (``ch9_ablation`` in params.yaml; the table in thesis_tables.md).
 
-A variant is Chapter 9's configuration with some keys replaced (:func:`selfconf.config.ch9_variant`);
-its runs use Chapter 9's own training (:func:`selfconf.rl.training.train`, with the learner's
-diagnostics logged per episode) and tests (:func:`selfconf.rl.evaluation.evaluate_run`), under
+A variant is Chapter 9's configuration with some keys replaced (:func:`selfconf.config.ch9_variant`).
+Its runs (every case x seed of ``ch9_ablation``) train as one population (``NAF(n_members=K)``,
+Chapter 9's training loop, the learner's diagnostics logged per episode); each member is then
+written and tested as a Chapter 9 run (:func:`selfconf.rl.evaluation.evaluate_run`), under
 ``<data_dir>/ch9_ablation/<variant>/``.
 """
 
 from __future__ import annotations
 
+import hashlib
+from pathlib import Path
+
 from selfconf.config import Ch9Cfg, Params, ch9_variant
-from selfconf.rl.training import RunPaths, train
+from selfconf.rl.training import Member, ReachingStats, RunPaths, config_key, make_gym, make_naf, train_population
 
 
 def variant_cfg(p: Params, variant: str) -> Ch9Cfg:
@@ -27,14 +31,33 @@ def run_paths(p: Params, variant: str, case: str, seed: int) -> RunPaths:
     return RunPaths(p.data_dir, case, seed, chapter=f"ch9_ablation/{variant}")
 
 
-def variant_run(p: Params, variant: str, case: str, seed: int, progress: bool = True) -> dict:
-    """Train and test one (variant, case, seed); returns the test results."""
+def runs(p: Params) -> list[tuple[str, int]]:
+    """The (case, seed) members of every variant's population, in population order."""
+    return [(case, seed) for case in p.ch9_ablation.cases for seed in p.ch9_ablation.seeds]
+
+
+def train_variant(p: Params, variant: str, progress: bool = True, stop_after: int | None = None) -> list[list[dict]]:
+    """Train every (case, seed) of ``variant`` as one population; returns the rows per member."""
+    cfg = variant_cfg(p, variant)
+    members, keys = [], []
+    for case, seed in runs(p):
+        paths = run_paths(p, variant, case, seed)
+        members.append(Member(make_gym(cfg, cfg.cases[case], seed), seed, paths.train, paths.models,
+                              {"case": case, "seed": seed}, ReachingStats(), timings_path=paths.timings))
+        keys.append(config_key(cfg, case, seed))
+    seeds = [m.seed for m in members]
+    key = hashlib.sha256("|".join(keys).encode()).hexdigest()[:16]
+    work = Path(p.data_dir) / "ch9_ablation" / variant / ".resume" / "population"
+    return train_population(
+        members, lambda vec: make_naf(cfg.naf, vec, seeds[0], member_seeds=seeds), key,
+        episodes=cfg.episodes, n_steps=cfg.env.n_steps, work_dir=work, checkpoint_every=cfg.eval.checkpoint_every,
+        resume_every=cfg.resume_every, progress=progress, stop_after=stop_after, desc=variant, diagnostics=True)
+
+
+def variant_population(p: Params, variant: str, progress: bool = True) -> list[dict]:
+    """Train ``variant``'s population, then test each member; returns the test results."""
     from selfconf.rl.evaluation import evaluate_run
 
+    train_variant(p, variant, progress=progress)
     cfg = variant_cfg(p, variant)
-    if case not in p.ch9_ablation.cases:
-        raise KeyError(f"case {case!r} is not one of ch9_ablation.cases {list(p.ch9_ablation.cases)}")
-    paths = run_paths(p, variant, case, seed)
-    train(cfg, case, seed, paths.train, paths.models, paths.work, progress=progress,
-          timings_path=paths.timings, diagnostics=True)
-    return evaluate_run(cfg, paths, progress=progress)
+    return [evaluate_run(cfg, run_paths(p, variant, case, seed), progress=progress) for case, seed in runs(p)]

@@ -385,7 +385,9 @@ class NAF(OffPolicyAlgorithm):
             loss=self.loss, n_members=1, log_diagnostics=self.log_diagnostics,
             policy_kwargs={**self.policy_kwargs, "n_members": 1}, seed=self.seed, device=self.device,
             _init_setup_model=False)
-        single.observation_space, single.action_space, single.n_envs = self.observation_space, self.action_space, 1
+        # own copies of the spaces: SB3 re-seeds the action space's generator in _setup_model
+        single.observation_space, single.action_space = copy.deepcopy(self.observation_space), copy.deepcopy(self.action_space)
+        single.n_envs = 1
         rng = (random.getstate(), np.random.get_state(), th.get_rng_state())
         single._setup_model()  # SB3 re-seeds the global generators here: keep the caller's streams
         random.setstate(rng[0]), np.random.set_state(rng[1]), th.set_rng_state(rng[2])
@@ -403,10 +405,12 @@ class NAF(OffPolicyAlgorithm):
             name = names[id(p)]
             dst.optimizer.state[own[name]] = {
                 key: (src.q_net.member_tensor(name, v, k) if v.dim() else v.clone()) for key, v in st.items()}
-        rb, srb = single.replay_buffer, self.replay_buffer
+        srb = self.replay_buffer
+        rb = copy.copy(srb)  # the population's buffer settings and spaces, column k of its arrays
         for attr in ("observations", "next_observations", "actions", "rewards", "dones", "timeouts"):
-            getattr(rb, attr)[:] = getattr(srb, attr)[:, k : k + 1]
-        rb.pos, rb.full = srb.pos, srb.full
+            setattr(rb, attr, getattr(srb, attr)[:, k : k + 1].copy())
+        rb.n_envs = 1
+        single.replay_buffer = rb
         single.num_timesteps = self.num_timesteps // K
         single._n_updates = self._n_updates
         single._episode_num = self._episode_num // K
@@ -475,8 +479,9 @@ class NAF(OffPolicyAlgorithm):
         )
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "q_net", "q_net_target", "_params", "_target_params",
-                "_diag_sums", "_diag_n"]
+        # the diagnostics accumulated since the last episode end stay in: a resume point falls
+        # after the first update of the next episode
+        return [*super()._excluded_save_params(), "q_net", "q_net_target", "_params", "_target_params"]
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         return ["policy", "policy.optimizer"], []

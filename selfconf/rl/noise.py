@@ -130,6 +130,17 @@ class DecayingOUNoise(ActionNoise):
             child.episode = self.episode
         return vec
 
+    @staticmethod
+    def stack(noises: list["DecayingOUNoise"]) -> VectorizedActionNoise:
+        """SB3's ``VectorizedActionNoise`` over the given streams (one per environment, e.g. one per
+        population member, each seeded as that member's single agent), their episode counts kept."""
+        episodes = [n.episode for n in noises]
+        vec = VectorizedActionNoise(noises[0], len(noises))
+        vec.noises = list(noises)  # the setter resets each one
+        for noise, episode in zip(noises, episodes, strict=True):
+            noise.episode = episode
+        return vec
+
     def __repr__(self) -> str:
         return (
             f"DecayingOUNoise(mean={self._mu}, sigma={self._sigma}, theta={self._theta}, dt={self._dt}, "

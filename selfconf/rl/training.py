@@ -149,30 +149,43 @@ def learning_rate(n: NAFCfg):
     return n.learning_rate if n.learning_rate_final is None else LinearLR(n.learning_rate, n.learning_rate_final)
 
 
-def make_naf(n: NAFCfg, env, seed: int) -> NAF:
-    """NAF with hyperparameters ``n`` and the decaying OU noise of Table 9.1 on ``env``."""
+def make_naf(n: NAFCfg, env, seed: int, member_seeds: list[int] | None = None) -> NAF:
+    """NAF with hyperparameters ``n`` and the decaying OU noise of Table 9.1 on ``env``; with
+    ``member_seeds`` a population of ``len(member_seeds)`` members on a VecEnv of as many
+    environments, member k's noise stream seeded as a single agent of ``member_seeds[k]``."""
     action_dim = int(np.prod(env.action_space.shape))
-    noise = DecayingOUNoise.for_action_dim(
-        action_dim, sigma=n.noise_sigma, theta=n.noise_theta, scale=n.noise_scale,
-        decay=n.noise_decay, seed=np.random.SeedSequence([int(seed), 0x0A0]),
-    )
+
+    def ou(s: int) -> DecayingOUNoise:
+        return DecayingOUNoise.for_action_dim(
+            action_dim, sigma=n.noise_sigma, theta=n.noise_theta, scale=n.noise_scale,
+            decay=n.noise_decay, seed=np.random.SeedSequence([int(s), 0x0A0]),
+        )
+
+    k = 1 if member_seeds is None else len(member_seeds)
+    noise = ou(seed) if member_seeds is None else DecayingOUNoise.stack([ou(s) for s in member_seeds])
     return NAF(
         "MlpPolicy", env, learning_rate=learning_rate(n), buffer_size=n.buffer_size,
         learning_starts=n.learning_starts, batch_size=n.batch_size, tau=n.tau, gamma=n.gamma,
         train_freq=1, gradient_steps=n.gradient_steps, action_noise=noise,
         reward_scale=n.reward_scale, normalize_input=n.normalize_input, max_grad_norm=n.max_grad_norm,
-        loss=n.loss, policy_kwargs={"net_arch": list(n.net_arch), "shared_trunk": n.shared_trunk}, seed=int(seed), device="cpu", verbose=0,
+        loss=n.loss, n_members=k, policy_kwargs={"net_arch": list(n.net_arch), "shared_trunk": n.shared_trunk}, seed=int(seed), device="cpu", verbose=0,
     )
 
 
-def policy_state(model: NAF) -> dict[str, np.ndarray]:
-    """The policy's tensors (online and target Q networks, normaliser) as numpy arrays."""
-    return {k: v.detach().cpu().numpy().copy() for k, v in model.policy.state_dict().items()}
+def policy_state(model: NAF, member: int | None = None) -> dict[str, np.ndarray]:
+    """The policy's tensors (online and target Q networks, normaliser) as numpy arrays; of a
+    population, ``member``'s in the layout of a single agent."""
+    if member is None:
+        state = model.policy.state_dict()
+    else:
+        state = {**{f"q_net.{k}": v for k, v in model.q_net.member_state(member).items()},
+                 **{f"q_net_target.{k}": v for k, v in model.q_net_target.member_state(member).items()}}
+    return {k: v.detach().cpu().numpy().copy() for k, v in state.items()}
 
 
-def save_weights(model: NAF, path) -> Path:
+def save_weights(model: NAF, path, member: int | None = None) -> Path:
     """Write :func:`policy_state` deterministically (same weights -> same bytes)."""
-    return save_npz(path, **policy_state(model))
+    return save_npz(path, **policy_state(model, member))
 
 
 def load_weights(model: NAF, path) -> NAF:
@@ -254,38 +267,52 @@ class ReachingStats(EpisodeStats):
 
 
 class EpisodeLog(BaseCallback):
-    """Per-episode statistics, checkpoints and the resume state of one training.
+    """Per-episode statistics, checkpoints and the resume state of one training, or of the K
+    members of a population training (``NAF(n_members=K)``, member k on environment k).
 
-    At every episode end it appends a row (episode, reward, mean loss, the ``stats`` fields, noise
-    scale). Every ``checkpoint_every`` episodes (checkpoint weights,
-    if asked) and every ``resume_every`` episodes (the full resume state) it writes at the start of
-    the next step, after that step's gradient update. ``stop_after`` ends learning after that many episodes (what an
-    interruption does; used by tests).
+    At every episode end it appends a row per member (episode, reward, mean loss, the ``stats``
+    fields, noise scale, and the learner's diagnostics when it logs them). Every
+    ``checkpoint_every`` episodes (checkpoint weights, for the members whose ``save_checkpoints``
+    is set) and every ``resume_every`` episodes (the full resume state) it writes at the start of
+    the next step, after that step's gradient update. ``stop_after`` ends learning after that
+    many episodes (what an interruption does; used by tests). The members' episodes have one
+    length, so they end together.
     """
 
-    def __init__(self, out_dir: Path, work_dir: Path, key: str, seeder: EpisodeSeeding, episodes: int,
-                 checkpoint_every: int, resume_every: int, save_checkpoints: bool, rows: list | None = None,
+    def __init__(self, out_dirs: list[Path], work_dir: Path, key: str, seeders: list[EpisodeSeeding], episodes: int,
+                 checkpoint_every: int, resume_every: int, save_checkpoints: list[bool], rows: list[list] | None = None,
                  stop_after: int | None = None, progress: bool = True, desc: str = "",
-                 stats: EpisodeStats | None = None):
+                 stats: list[EpisodeStats] | None = None):
         super().__init__(verbose=0)
-        self.out_dir, self.work_dir, self.key, self.seeder = out_dir, work_dir, key, seeder
-        self.episodes, self.every, self.save_ckpt = episodes, checkpoint_every, save_checkpoints
+        self.k = len(seeders)
+        self.out_dirs, self.work_dir, self.key, self.seeders = out_dirs, work_dir, key, seeders
+        self.episodes, self.every, self.save_ckpt = episodes, checkpoint_every, list(save_checkpoints)
         self.resume_every = resume_every
-        self.rows = list(rows or [])
+        self.rows = [list(r) for r in rows] if rows else [[] for _ in range(self.k)]
         self.stop_after, self.progress, self.desc = stop_after, progress, desc
-        self.stats = ReachingStats() if stats is None else stats
+        self.stats = [ReachingStats() for _ in range(self.k)] if stats is None else stats
         self._pending = self._stopped = False
         self._reset_episode()
 
+    @property
+    def done_episodes(self) -> int:
+        return len(self.rows[0])
+
     def _reset_episode(self):
-        self._ret, self._n = 0.0, 0
-        self._loss_sum, self._loss_n, self._scale = 0.0, 0, float("nan")
-        self.stats.reset()
+        self._ret, self._n = np.zeros(self.k), 0
+        self._loss_sum, self._loss_n, self._scale = np.zeros(self.k), 0, [float("nan")] * self.k
+        for st in self.stats:
+            st.reset()
+
+    def _noises(self) -> list:
+        noise = self.model.action_noise
+        return list(noise.noises) if self.k > 1 else [noise]
 
     def _on_training_start(self) -> None:
         # SB3's learn() resets the noise once at start; the decay follows episodes, not learn() calls.
-        self.model.action_noise.episode = len(self.rows)
-        self.bar = tqdm(total=self.episodes, initial=len(self.rows), desc=self.desc, unit="ep",
+        for noise in self._noises():
+            noise.episode = self.done_episodes
+        self.bar = tqdm(total=self.episodes, initial=self.done_episodes, desc=self.desc, unit="ep",
                         disable=not self.progress, mininterval=2.0, leave=False)
 
     def _on_rollout_start(self) -> None:
@@ -293,32 +320,42 @@ class EpisodeLog(BaseCallback):
             self._pending = False
             self._checkpoint()
 
+    def _losses(self) -> np.ndarray:
+        if self.k > 1:
+            return np.asarray(self.model.last_train_losses, dtype=float)
+        return np.array([getattr(self.model, "last_train_loss", float("nan"))])
+
     def _on_step(self) -> bool:
-        info = self.locals["infos"][0]
+        infos, rewards, dones = self.locals["infos"], self.locals["rewards"], self.locals["dones"]
         if self._n == 0:  # the scale this episode's noise was drawn with
-            self._scale = float(self.model.action_noise.scale)
-        self._ret += float(self.locals["rewards"][0])
+            self._scale = [float(n.scale) for n in self._noises()]
+        for m in range(self.k):
+            self._ret[m] += float(rewards[m])
+            self.stats[m].add(infos[m])
         self._n += 1
-        self.stats.add(info)
-        loss = getattr(self.model, "last_train_loss", float("nan"))
-        if self.model.num_timesteps > self.model.learning_starts and np.isfinite(loss):
-            self._loss_sum += loss
+        losses = self._losses()
+        if self.model.num_timesteps > self.model.learning_starts and np.all(np.isfinite(losses)):
+            self._loss_sum += losses
             self._loss_n += 1
-        if not self.locals["dones"][0]:
+        if not dones[0]:
             return True
-        self.rows.append({
-            "episode": len(self.rows) + 1, "reward": self._ret,
-            "loss": self._loss_sum / self._loss_n if self._loss_n else float("nan"),
-            **self.stats.row(), "noise_scale": self._scale,
-            **(self.model.pop_diagnostics() if getattr(self.model, "log_diagnostics", False) else {}),
-        })
+        if not np.all(dones):
+            raise RuntimeError("population members' episodes must end together (equal episode lengths)")
+        diag = self.model.pop_diagnostics() if getattr(self.model, "log_diagnostics", False) else {}
+        for m in range(self.k):
+            self.rows[m].append({
+                "episode": len(self.rows[m]) + 1, "reward": float(self._ret[m]),
+                "loss": float(self._loss_sum[m] / self._loss_n) if self._loss_n else float("nan"),
+                **self.stats[m].row(), "noise_scale": self._scale[m],
+                **({key: float(v[m]) for key, v in diag.items()} if self.k > 1 else diag),
+            })
         self.bar.update(1)
-        self.bar.set_postfix(reward=f"{self._ret:.4g}", refresh=False)
-        ep = len(self.rows)
-        if (self.save_ckpt and ep % self.every == 0) or ep % self.resume_every == 0:
+        self.bar.set_postfix(reward=f"{float(np.mean(self._ret)):.4g}", refresh=False)
+        ep = self.done_episodes
+        if (any(self.save_ckpt) and ep % self.every == 0) or ep % self.resume_every == 0:
             self._pending = True
         self._reset_episode()
-        self._stopped = self.stop_after is not None and len(self.rows) >= self.stop_after
+        self._stopped = self.stop_after is not None and ep >= self.stop_after
         return not self._stopped
 
     def _on_training_end(self) -> None:
@@ -330,9 +367,11 @@ class EpisodeLog(BaseCallback):
             self._checkpoint()
 
     def _checkpoint(self) -> None:
-        ep = len(self.rows)
-        if self.save_ckpt and ep % self.every == 0:
-            save_weights(self.model, self.out_dir / CHECKPOINTS / f"ep{ep:04d}.npz")
+        ep = self.done_episodes
+        if ep % self.every == 0:
+            for m, (out_dir, save) in enumerate(zip(self.out_dirs, self.save_ckpt)):
+                if save:
+                    save_weights(self.model, out_dir / CHECKPOINTS / f"ep{ep:04d}.npz", member=None if self.k == 1 else m)
         if ep >= self.episodes or ep % self.resume_every:
             return  # finished (train() writes the final artifacts), or not a resume point
         tmp = self.work_dir.with_name(self.work_dir.name + ".tmp")
@@ -340,8 +379,10 @@ class EpisodeLog(BaseCallback):
         tmp.mkdir(parents=True)
         self.model.save(tmp / MODEL)
         self.model.save_replay_buffer(tmp / BUFFER)
+        episodes = [s.episode for s in self.seeders]
         state = {
-            "key": self.key, "rows": self.rows, "env_episode": self.seeder.episode,
+            "key": self.key, "rows": self.rows[0] if self.k == 1 else self.rows,
+            "env_episode": episodes[0] if self.k == 1 else episodes,
             "np": np.random.get_state(), "torch": torch.get_rng_state(), "py": random.getstate(),
             "action_space": self.model.action_space.np_random.bit_generator.state,
         }
@@ -351,8 +392,9 @@ class EpisodeLog(BaseCallback):
         tmp.replace(self.work_dir)
 
 
-def _resume(work_dir: Path, key: str, vec, seeder: EpisodeSeeding) -> tuple[NAF, list] | None:
-    """The learner saved at the last checkpoint, or None (no state, or state of another config)."""
+def _resume(work_dir: Path, key: str, vec, seeders: list[EpisodeSeeding]) -> tuple[NAF, list[list]] | None:
+    """The learner saved at the last checkpoint and its rows per member, or None (no state, or
+    state of another config)."""
     path = work_dir / _STATE
     if not path.exists():
         return None
@@ -371,12 +413,16 @@ def _resume(work_dir: Path, key: str, vec, seeder: EpisodeSeeding) -> tuple[NAF,
     torch.set_rng_state(state["torch"])
     random.setstate(state["py"])
     model.action_space.np_random.bit_generator.state = state["action_space"]
-    seeder.episode = state["env_episode"] - 1
+    single = len(seeders) == 1
+    episodes = [state["env_episode"]] if single else state["env_episode"]
+    for seeder, ep in zip(seeders, episodes, strict=True):
+        seeder.episode = ep - 1
     obs = vec.reset()  # the scene the saved learner was about to act in
     if not np.array_equal(obs, model._last_obs):
         raise RuntimeError(f"{work_dir}: resumed environment does not match the saved observation")
-    print(f"resuming {work_dir.name} after episode {len(state['rows'])}")
-    return model, state["rows"]
+    rows = [state["rows"]] if single else state["rows"]
+    print(f"resuming {work_dir.name} after episode {len(rows[0])}")
+    return model, rows
 
 
 def train(cfg: Ch9Cfg, case: str, seed: int, out_dir, model_dir, work_dir, *,
@@ -399,6 +445,21 @@ def train(cfg: Ch9Cfg, case: str, seed: int, out_dir, model_dir, work_dir, *,
         timings_path=timings_path, desc=f"{case} seed {seed}", diagnostics=diagnostics)
 
 
+@dataclass(frozen=True)
+class Member:
+    """One agent of a population training: its environment (not yet seeded), episode seed,
+    artifact folders, ``meta`` for its episodes.json, per-episode statistics and checkpointing."""
+
+    env: gym.Env
+    seed: int
+    out_dir: Path
+    model_dir: Path
+    meta: dict
+    stats: EpisodeStats
+    save_checkpoints: bool = False
+    timings_path: Path | None = None
+
+
 def train_naf(env: gym.Env, make_model: Callable[[Any], NAF], key: str, *, seed: int, episodes: int,
               n_steps: int, out_dir, model_dir, work_dir, meta: dict, stats: EpisodeStats,
               checkpoint_every: int, resume_every: int, save_checkpoints: bool = False,
@@ -414,36 +475,60 @@ def train_naf(env: gym.Env, make_model: Callable[[Any], NAF], key: str, *, seed:
     Returns the per-episode rows (fewer than ``episodes`` when
     ``stop_after`` interrupted it; the resume state is then in ``work_dir``).
     """
+    member = Member(env, seed, Path(out_dir), Path(model_dir), meta, stats, save_checkpoints,
+                    None if timings_path is None else Path(timings_path))
+    return train_population([member], make_model, key, episodes=episodes, n_steps=n_steps, work_dir=work_dir,
+                            checkpoint_every=checkpoint_every, resume_every=resume_every, progress=progress,
+                            stop_after=stop_after, desc=desc, diagnostics=diagnostics)[0]
+
+
+def train_population(members: list[Member], make_model: Callable[[Any], NAF], key: str, *, episodes: int,
+                     n_steps: int, work_dir, checkpoint_every: int, resume_every: int, progress: bool = True,
+                     stop_after: int | None = None, desc: str = "", diagnostics: bool = False) -> list[list[dict]]:
+    """:func:`train_naf` for K members at once: ``make_model(vec_env)`` builds ``NAF(n_members=K)``
+    on a VecEnv of the members' environments (member k on environment k, seeded by its own
+    ``seed``; one agent, K = 1, is :func:`train_naf`). The population resumes whole from
+    ``work_dir``; at the end each member is exported (``NAF.export_member``) and written to its own
+    folders exactly as a single training's artifacts. Returns the rows per member.
+    """
     torch.set_num_threads(1)
-    out_dir, model_dir, work_dir = Path(out_dir), Path(model_dir), Path(work_dir)
-    seeder = EpisodeSeeding(env, seed)
-    vec = DummyVecEnv([lambda: seeder])
-    resumed = _resume(work_dir, key, vec, seeder)
+    work_dir = Path(work_dir)
+    seeders = [EpisodeSeeding(m.env, m.seed) for m in members]
+    vec = DummyVecEnv([(lambda s=s: s) for s in seeders])
+    resumed = _resume(work_dir, key, vec, seeders)
     if resumed is None:
-        shutil.rmtree(out_dir / CHECKPOINTS, ignore_errors=True)
-        model, rows = make_model(vec), []
+        for m in members:
+            shutil.rmtree(m.out_dir / CHECKPOINTS, ignore_errors=True)
+        model, rows = make_model(vec), None
     else:
         model, rows = resumed
+    if model.n_members != len(members):
+        raise ValueError(f"make_model built {model.n_members} member(s) for {len(members)} environment(s)")
     model.log_diagnostics = diagnostics
     model.set_logger(Logger(folder=None, output_formats=[]))
-    total = episodes * n_steps
-    log = EpisodeLog(out_dir, work_dir, key, seeder, episodes, checkpoint_every,
-                     resume_every, save_checkpoints, rows, stop_after, progress, desc=desc, stats=stats)
+    total = episodes * n_steps * len(members)  # SB3 counts the transitions of every environment
+    log = EpisodeLog([m.out_dir for m in members], work_dir, key, seeders, episodes, checkpoint_every,
+                     resume_every, [m.save_checkpoints for m in members], rows, stop_after, progress, desc=desc,
+                     stats=[m.stats for m in members])
     t0 = time.perf_counter()
     model.learn(total - model.num_timesteps, callback=log, reset_num_timesteps=resumed is None,
                 log_interval=None)
     elapsed = time.perf_counter() - t0
-    if len(log.rows) < episodes:
+    if log.done_episodes < episodes:
         return log.rows  # interrupted (stop_after): the resume state is in work_dir
-    out_dir.mkdir(parents=True, exist_ok=True)
-    model_dir.mkdir(parents=True, exist_ok=True)
-    save_weights(model, out_dir / WEIGHTS)
-    write_json(out_dir / EPISODES, {**meta, "episodes": log.rows})
-    model._num_timesteps_at_start = 0  # SB3's fps bookkeeping: a resumed run saves as an uninterrupted one
-    save_model(model, model_dir / MODEL)
-    model.save_replay_buffer(model_dir / BUFFER)
-    if timings_path is not None:  # outside every hashed output (architecture.md, Determinism)
-        write_json(timings_path, {**meta, "seconds": elapsed, "steps": total, "resumed": resumed is not None})
+    for k, m in enumerate(members):
+        agent = model if len(members) == 1 else model.export_member(k)
+        m.out_dir.mkdir(parents=True, exist_ok=True)
+        m.model_dir.mkdir(parents=True, exist_ok=True)
+        save_weights(agent, m.out_dir / WEIGHTS)
+        write_json(m.out_dir / EPISODES, {**m.meta, "episodes": log.rows[k]})
+        agent._num_timesteps_at_start = 0  # SB3's fps bookkeeping: a resumed run saves as an uninterrupted one
+        save_model(agent, m.model_dir / MODEL)
+        agent.save_replay_buffer(m.model_dir / BUFFER)
+        if m.timings_path is not None:  # outside every hashed output (architecture.md, Determinism)
+            extra = {} if len(members) == 1 else {"population": len(members)}
+            write_json(m.timings_path, {**m.meta, "seconds": elapsed, "steps": episodes * n_steps,
+                                        "resumed": resumed is not None, **extra})
     shutil.rmtree(work_dir, ignore_errors=True)
     return log.rows
 
