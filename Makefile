@@ -44,6 +44,7 @@ bench: $(STAMP)
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_transfer_time.py
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_mpc.py
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_hybrid.py
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_population.py
 
 clean-venv:
 	rm -rf $(VENV)

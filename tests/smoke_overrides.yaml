@@ -20,9 +20,9 @@ ch9:
   env: {n_steps: 20}
   naf: {net_arch: [32, 32], batch_size: 16, buffer_size: 1000, learning_starts: 10}
   eval: {n_sims: 2, checkpoint_every: 1, converged_after: 1}
-ch9_ablation:
+ch9_ablation:              # a population of two members per variant
   cases: [case1]
-  seeds: [0]
+  seeds: [0, 1]
   window: 2
 ch6:
   episodes: 3
