@@ -281,9 +281,9 @@ stages:
       - ${figures_dir}/fig_9_2.png:
           cache: false
 
-  # The expensive Chapter 9 stages track exact files, not folders or config.py: every ch9 knob is
-  # written out in params.yaml (tracked below), so a new chapter's code or config section does not
-  # retrain them.
+  # The expensive Chapter 9 stages track exact files, not folders: a new chapter's code does not
+  # retrain them. A run is trained in its case's population over ch9.seeds (pipeline/ch9_train.py),
+  # so the seeds are a parameter of every run.
   ch9_train:
     matrix:
       case: [case1, case2, case3, case4, case2_random_init, case4_random_init]
@@ -292,15 +292,21 @@ stages:
     deps:
       - pipeline/ch9_train.py
       - pipeline/_run_args.py
+      - selfconf/rl/population.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
       - selfconf/rl/noise.py
       - selfconf/rl/training.py
+      - selfconf/envs/actions.py
       - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
       - selfconf/envs/collision_avoidance.py
       - selfconf/envs/gym_adapter.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/config.py
+      - selfconf/io.py
     params:
+      - ch9.seeds
       - ch9.episodes
       - ch9.checkpoint_case
       - ch9.reward

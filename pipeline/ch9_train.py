@@ -2,24 +2,25 @@
 
     python pipeline/ch9_train.py --case case4 --seed 0 [--params params.yaml]
 
-Writes ``<data_dir>/ch9/train/<case>_s<seed>/`` (weights.npz, episodes.json, and checkpoints/
-for ``ch9.checkpoint_case``) and ``<data_dir>/ch9/models/<case>_s<seed>/`` (model.zip,
-replay_buffer.pkl). An interrupted run resumes from ``<data_dir>/ch9/.resume/``; the wall time goes
-to ``<data_dir>/ch9/timings/`` (never hashed).
+The run is trained in its case's population (every seed of ``ch9.seeds`` in one process,
+``selfconf.rl.population``): the first of the case's stages to run trains them all into
+``<data_dir>/ch9/.population/<case>/`` and each stage copies its own run out. Writes
+``<data_dir>/ch9/train/<case>_s<seed>/`` (weights.npz, episodes.json, and checkpoints/ for
+``ch9.checkpoint_case``) and ``<data_dir>/ch9/models/<case>_s<seed>/`` (model.zip,
+replay_buffer.pkl). An interrupted population resumes from its cache; the wall time goes to
+``<data_dir>/ch9/timings/`` (never hashed).
 """
 
 from __future__ import annotations
 
 from _run_args import parse_run
 
-from selfconf.rl.training import RunPaths, train
+from selfconf.rl.population import train_ch9_member
 
 
 def main(argv=None):
     p, case, seed = parse_run(__doc__, argv)
-    paths = RunPaths(p.data_dir, case, seed)
-    train(p.ch9, case, seed, paths.train, paths.models, paths.work,
-          save_checkpoints=case == p.ch9.checkpoint_case, timings_path=paths.timings)
+    train_ch9_member(p.ch9, case, seed, p.data_dir, save_checkpoints=case == p.ch9.checkpoint_case)
 
 
 if __name__ == "__main__":

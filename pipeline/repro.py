@@ -60,6 +60,18 @@ def _outdated(addresses: list[str]) -> list[str]:
         return [a for a in addresses if repo.status(targets=[a])]
 
 
+def _population_order(addresses: list[str]) -> list[str]:
+    """Members trained in populations (``ch9_train@<case>-<seed>``: one population per case) in
+    seed-major order, so that the parallel jobs start different populations and the later members
+    copy their runs from a finished one (selfconf.rl.population); other groups keep DVC's order."""
+    def seed_major(a: str) -> tuple:
+        group, _, item = a.partition("@")
+        case, _, seed = item.rpartition("-")
+        return (int(seed), case) if group == "ch9_train" and seed.isdigit() else (0, a)
+
+    return sorted(addresses, key=seed_major) if all(a.startswith("ch9_train@") for a in addresses) else addresses
+
+
 def _run(address: str, cmd: str) -> tuple[str, int, float]:
     LOG_DIR.mkdir(parents=True, exist_ok=True)
     log = LOG_DIR / f"{address.replace('@', '_')}.log"
@@ -81,7 +93,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     for group in PARALLEL_GROUPS:
         members = dict(_stages(group))
-        todo = _outdated(list(members))
+        todo = _population_order(_outdated(list(members)))
         print(f"{group}: {len(todo)} of {len(members)} out of date" + (f", running with {args.jobs} jobs" if todo else ""))
         if args.dry or not todo:
             continue

@@ -175,3 +175,30 @@ def test_bootstrap_interval():
     s = summarise(groups)
     assert s["per_seed"] == pytest.approx([g.mean() for g in groups])
     assert s["seed_std"] == pytest.approx(np.std([g.mean() for g in groups], ddof=1))
+
+
+def test_runs_train_as_their_case_population_once(tmp_path):
+    """Two seeds of a case: the first stage trains both, the second copies its run; the same bytes
+    whichever runs first; a population of one is train()'s single run."""
+    from selfconf.rl.population import COMPLETE, train_ch9_member
+
+    cfg = _cfg(episodes=2, seeds=[0, 1])
+    a = train_ch9_member(cfg, "case1", 1, tmp_path / "a", progress=False)
+    marker = tmp_path / "a" / "ch9" / ".population" / "case1" / COMPLETE
+    stamp = marker.stat().st_mtime_ns
+    a0 = train_ch9_member(cfg, "case1", 0, tmp_path / "a", progress=False)
+    assert marker.stat().st_mtime_ns == stamp  # copied, not trained again
+    b0 = train_ch9_member(cfg, "case1", 0, tmp_path / "b", progress=False)  # the other order
+    for x, y in ((a0, b0),):
+        for rel in (WEIGHTS, EPISODES):
+            assert filecmp.cmp(x.train / rel, y.train / rel, shallow=False), rel
+    assert not filecmp.cmp(a.train / WEIGHTS, a0.train / WEIGHTS, shallow=False)  # two members, two agents
+    # a population of one is the single agent
+    one = _cfg(episodes=2, seeds=[0])
+    p = train_ch9_member(one, "case1", 0, tmp_path / "c", progress=False)
+    ref = RunPaths(tmp_path / "d", "case1", 0)
+    train(one, "case1", 0, ref.train, ref.models, ref.work, progress=False)
+    for rel in (WEIGHTS, EPISODES):
+        assert filecmp.cmp(p.train / rel, ref.train / rel, shallow=False), rel
+    with pytest.raises(KeyError, match="seed 5 is not one of ch9.seeds"):
+        train_ch9_member(one, "case1", 5, tmp_path / "c", progress=False)
