@@ -189,11 +189,11 @@ def test_cell_metrics_and_section_render(tmp_path):
     setup = {"env": {"n_steps": 60, "action_bound": 1.0}, "naf": {"learning_rate": 1e-3}, "scene": {}}
     m = {"cases": ["case1"], "seeds": [0, 1], "window": 5, "chosen": "today", "episodes": 60, "n_sims": 4,
          "chosen_setup": setup,
-         "variants": {"today": {"case1": cell}}, "overrides": {"today": {}}, "not_run": ["bound/case1"],
+         "variants": {"today": {"case1": cell}}, "overrides": {"today": {}}, "not_run": ["bound/case1"], "order": ["today", "bound"],
          "supported": "today"}
     thesis = yaml.safe_load((ROOT / "data/reference/thesis_values.yaml").read_text())["table_9_2"]
     text = "\n".join(A.ablation_section(m, thesis))
-    assert "| today `ch9` | case1 | 2 / 8: 25 [" in text
+    assert "| today (ch9) | case1 | 2 / 8: 25 [" in text
     assert "Not yet run (a seed missing): bound/case1." in text
     assert "The ablation supports `today`" in text
     m["supported"] = "bound"

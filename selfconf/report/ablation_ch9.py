@@ -116,6 +116,7 @@ def ablation_metrics(p: Params) -> tuple[dict, dict]:
             curves.setdefault(variant, {})[case] = rows
     chosen = variant_cfg(p, ab.chosen)
     metrics = {"cases": list(ab.cases), "seeds": list(ab.seeds), "window": ab.window, "chosen": ab.chosen,
+               "order": list(ab.variants),
                "chosen_setup": {"env": chosen.env.model_dump(), "naf": chosen.naf.model_dump(),
                                 "scene": chosen.scene.model_dump()},
                "episodes": p.ch9.episodes, "n_sims": p.ch9.eval.n_sims, "variants": cells,
@@ -188,6 +189,18 @@ def trained_with(m: dict, ch9_metrics: dict | None) -> str | None:
             f"their recorded settings differ in {', '.join(differ)}; their re-run with it is pending.")
 
 
+def overrides_text(over: dict) -> str:
+    """A variant's overrides as ``key.path = value`` pairs ('ch9' when it has none)."""
+    def walk(d: dict, prefix: str = ""):
+        for k, v in d.items():
+            if isinstance(v, dict):
+                yield from walk(v, f"{prefix}{k}.")
+            else:
+                yield f"{prefix}{k} = {'null' if v is None else v}"
+
+    return ", ".join(walk(over)) or "ch9"
+
+
 def ablation_section(m: dict, thesis: dict, ch9_metrics: dict | None = None) -> list[str]:
     """The thesis_tables.md section: one row per variant and case, then the choice and its reason;
     ``ch9_metrics`` (``metrics/ch9.json``) tells whether the committed chapters used the choice."""
@@ -202,11 +215,14 @@ def ablation_section(m: dict, thesis: dict, ch9_metrics: dict | None = None) -> 
     header = ["variant", "case", "tests with a collision", "collision steps per test", "RMS(d_t) m (thesis)",
               "converged R (thesis)", "late - best", "V", "mu at bound", "L diag at clamp", "loss"]
     rows = []
-    for variant, per_case in m["variants"].items():
-        for case, c in per_case.items():
+    for variant in m["order"]:
+        for case in m["cases"]:
+            c = m["variants"].get(variant, {}).get(case)
+            if c is None:
+                continue
             d = c["diagnostics"]
             rows.append([
-                f"{variant} `{m['overrides'][variant] or 'ch9'}`", case,
+                f"{variant} ({overrides_text(m['overrides'][variant])})", case,
                 f"{c['test_sims_with_collision']} / {c['test_sims']}: {_ci(c['collided_share'], '.0f', 100)}%",
                 _ci(c["collision_steps_per_test"], ".1f"),
                 f"{_ci(c['rms_dt_m'])} ({thesis['rms_dt_m'][case]})",
