@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from selfconf.artifacts import reading
+
 
 def _stats(x) -> str:
     x = np.asarray(x, dtype=float)
@@ -109,10 +111,13 @@ def inspect(path: str) -> list[str]:
     p = Path(path)
     if not p.exists():
         raise FileNotFoundError(f"{p}: no such file")
-    handlers = {".zip": inspect_model, ".pkl": inspect_buffer, ".npz": inspect_weights, ".json": inspect_episodes}
+    handlers = {".zip": (inspect_model, "NAF model"), ".pkl": (inspect_buffer, "replay buffer"),
+                ".npz": (inspect_weights, "weights file"), ".json": (inspect_episodes, "training log")}
     if p.suffix not in handlers:
         raise ValueError(f"{p}: unknown artifact type {p.suffix!r} (expected one of {sorted(handlers)})")
-    return handlers[p.suffix](p)
+    handler, kind = handlers[p.suffix]
+    with reading(p, kind):
+        return handler(p)
 
 
 def rollout(case: str, weights: str, params: str, sims: int, seed: int | None) -> list[str]:
@@ -149,7 +154,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     try:
         lines = inspect(args.path) if args.cmd == "inspect" else rollout(args.case, args.weights, args.params, args.sims, args.seed)
-    except (FileNotFoundError, ValueError, KeyError) as exc:
+    except (FileNotFoundError, ValueError, KeyError) as exc:  # ArtifactError is a ValueError
         print(f"selfconf: {exc}", file=sys.stderr)
         return 2
     print("\n".join(lines))
