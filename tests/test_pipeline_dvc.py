@@ -111,7 +111,7 @@ def test_smoke_ablation_of_chapter_9(smoke_repo):
     text = (smoke_repo / "thesis_tables.md").read_text()
     section = text.split("## Chapter 9 ablation: why the agent collides")[1].split("\n## ")[0]
     for variant in ("today", "bound", "bound_height", "bound_height_contacts"):
-        assert f"| {variant} `" in section, variant
+        assert f"| {variant} (" in section, variant
     assert "The ablation supports `" in section
     assert (smoke_repo / "figures" / "fig_9_ablation.png").stat().st_size > 1000
     rows = yaml.safe_load((smoke_repo / "data/ch9_ablation/bound/train/case1_s0/episodes.json").read_text())["episodes"]
