@@ -316,7 +316,8 @@ stages:
       - ch9.eval.checkpoint_every
       - ch9.cases.${item.case}
     outs:
-      - ${data_dir}/ch9/train/${item.case}_s${item.seed}
+      - ${data_dir}/ch9/train/${item.case}_s${item.seed}:
+          cache: false
       - ${data_dir}/ch9/models/${item.case}_s${item.seed}
 
   ch9_eval:
@@ -346,8 +347,10 @@ stages:
       - ch9.eval.n_sims
       - ch9.eval.seed_offset
     outs:
-      - ${data_dir}/ch9/eval/${item.case}_s${item.seed}.json
-      - ${data_dir}/ch9/eval/${item.case}_s${item.seed}.npz
+      - ${data_dir}/ch9/eval/${item.case}_s${item.seed}.json:
+          cache: false
+      - ${data_dir}/ch9/eval/${item.case}_s${item.seed}.npz:
+          cache: false
 
   ch9_summary:
     cmd: python pipeline/ch9_summary.py
@@ -626,7 +629,8 @@ stages:
       - ch11.scenarios
       - ch11.policy_seed
     outs:
-      - ${data_dir}/ch11/train/case_c_s${ch11.policy_seed}
+      - ${data_dir}/ch11/train/case_c_s${ch11.policy_seed}:
+          cache: false
       - ${data_dir}/ch11/models/case_c_s${ch11.policy_seed}
 
   ch11_eval:
@@ -713,9 +717,10 @@ stages:
       - ch11
       - figures_dir
       - metrics_dir
-    outs:
+    metrics:
       - ${metrics_dir}/ch11.json:
           cache: false
+    outs:
       - ${figures_dir}/fig_11_1.png:
           cache: false
       - ${figures_dir}/fig_11_2.png:
@@ -897,7 +902,8 @@ stages:
       - ch13.resume_every
       - ch13.case
     outs:
-      - ${data_dir}/ch13/train/vt6_s${ch13.seed}
+      - ${data_dir}/ch13/train/vt6_s${ch13.seed}:
+          cache: false
       - ${data_dir}/ch13/models/vt6_s${ch13.seed}
 
   ch13_replay:
@@ -947,9 +953,10 @@ stages:
       - ch13
       - figures_dir
       - metrics_dir
-    outs:
+    metrics:
       - ${metrics_dir}/ch13.json:
           cache: false
+    outs:
       - ${figures_dir}/fig_13_7.png:
           cache: false
       - ${figures_dir}/fig_13_8.png:

@@ -129,7 +129,7 @@ ch6:                       # Chapter 6: DRL switching block (Sec 6.3-6.4); plant
 
 ch9:                       # Chapter 9: end-to-end collision avoidance with NAF (Table 9.1, Sec 9.3-9.4)
   episodes: 550
-  seeds: [0, 1, 2]
+  seeds: [0, 1, 2, 3, 4]
   checkpoint_case: case4   # Figure 9.8: checkpoint every eval.checkpoint_every episodes, 30 tests each
   resume_every: 50         # an interrupted training resumes from its last multiple of this (ours)
   reward: {c1: 1000.0, c2: 200.0, c3: 60.0, delta: 0.1, p: 8.0, d_ref: 0.2, k_r: 2.0}
