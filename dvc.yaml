@@ -158,6 +158,7 @@ stages:
           cache: false
 
   ch6_train:
+    meta: {training: true}   # make verify re-derives every stage but these from the shipped policies
     matrix:
       cost: ${ch6.costs}
       seed: ${ch6.seeds}
@@ -285,6 +286,7 @@ stages:
   # retrain them. A run is trained in its case's population over ch9.seeds (pipeline/ch9_train.py),
   # so the seeds are a parameter of every run.
   ch9_train:
+    meta: {training: true}
     matrix:
       case: [case1, case2, case3, case4, case2_random_init, case4_random_init]
       seed: ${ch9.seeds}
@@ -388,6 +390,7 @@ stages:
   # training logs and test results are git-tracked; SB3's model.zip and replay buffers are written
   # beside them but not tracked.
   ch9_ablation:
+    meta: {training: true}
     matrix:
       variant: ${ch9_ablation.variants}
     cmd: python pipeline/ch9_ablation.py --variant ${item.variant}
@@ -467,6 +470,7 @@ stages:
           cache: false
 
   ch10_transfer:
+    meta: {training: true}
     matrix:
       mode: ${ch10.table_10_1.modes}
       seed: ${ch10.seeds}
@@ -504,6 +508,7 @@ stages:
       - ${data_dir}/ch10/models/${ch10.table_10_1.target}_from_${ch10.table_10_1.source}_${item.mode}_s${item.seed}
 
   ch10_ex_novo:
+    meta: {training: true}
     matrix:
       run: ${ch10.table_10_2}
       seed: ${ch10.table_10_2_seeds}
@@ -534,6 +539,7 @@ stages:
       - ${data_dir}/ch10/models/${item.run.case}_ex_novo_s${item.seed}
 
   ch10_scalability:
+    meta: {training: true}
     matrix:
       run: ${ch10.table_10_2}
       mode: ${ch10.table_10_2_modes}
@@ -602,6 +608,7 @@ stages:
           cache: false
 
   ch11_train:
+    meta: {training: true}
     cmd: python pipeline/ch11_train.py --seed ${ch11.policy_seed}
     deps:
       - pipeline/ch11_train.py
@@ -755,6 +762,7 @@ stages:
           cache: false
 
   ch12_train:
+    meta: {training: true}
     matrix:
       seed: ${ch12.seeds}
     cmd: python pipeline/ch12_train.py --seed ${item.seed}
@@ -876,6 +884,7 @@ stages:
           cache: false
 
   ch13_train:
+    meta: {training: true}
     cmd: python pipeline/ch13_train.py
     deps:
       - pipeline/ch13_train.py

@@ -1,63 +1,195 @@
-"""``make repro``: ``dvc repro`` with the expensive matrix stages run in parallel processes.
+"""``make repro`` / ``make verify`` / ``make rebuild``: the DVC pipeline with a plan, its cost, one
+progress line, the matrix stages in parallel processes, and a clean stop on Ctrl-C.
+
+Modes:
+
+- ``repro`` (``make repro``): rebuild what is out of date. A stage whose only difference from
+  ``dvc.lock`` is missing DVC-cached data (model zips and replay buffers on a fresh clone) counts
+  as up to date, as ``dvc repro --allow-missing`` would: a fresh clone with the shipped results is
+  a quick check that says every stage matches. A params change reruns the stages it touches.
+- ``verify`` (``make verify``): re-derive every stage that does not train (``meta: {training:
+  true}`` in dvc.yaml marks those that do) from the shipped policies, then check that ``dvc.lock``
+  and every git-tracked output are byte-identical to what was committed.
+- ``rebuild`` (``make rebuild``): every stage from scratch.
 
 DVC runs one stage at a time, and parallel ``dvc queue`` workers can fail silently
-(architecture.md). So, for each group of independent matrix stages in order (``ch6_train@*``,
-``ch6_eval@*``, ``ch9_train@*``, ...), this runner asks DVC which members are out of date,
-reproduces the stages outside every group that they depend on (``dvc repro``; e.g. the operator
-bags of ``ch12_train@*``), runs the members' own ``cmd`` from dvc.yaml in ``--jobs`` worker
-processes, and records each finished one with ``dvc commit`` (which hashes its deps and outs
-exactly as ``dvc repro`` would). A final ``dvc repro`` runs the rest and finds the matrix stages up
-to date. A failed member stops the run after the others finish, with its log named; members
-already committed are kept.
+(architecture.md). So the members of each matrix stage (independent of each other) run their own
+``cmd`` from dvc.yaml in ``--jobs`` worker processes and each finished one is recorded with ``dvc
+commit`` (which hashes its deps and outs exactly as ``dvc repro`` would); other stages run through
+``dvc repro --single-item``. Stages run in dependency order, cheapest ready stage first (so the
+Chapter 2 and 5 stages come before hours of training). Cost estimates come from the wall times
+this runner records (``data/logs/stage_seconds.json``), else from the ones measured for the
+shipped results (``benchmarks/results/stage_seconds.json``). Every stage's own output goes to
+``data/logs/<stage>.log``. A failed member stops the run after the others finish, with its log
+named; members already recorded are kept. After ``repro``/``rebuild`` the DVC cache is pushed to
+the default remote when one is configured (``.dvc/config``).
 
-    python pipeline/repro.py [--jobs N] [--dry]
+    python pipeline/repro.py [--mode repro|verify|rebuild] [--jobs N] [--dry] [--no-push]
 """
 
 from __future__ import annotations
 
 import argparse
+import heapq
+import json
 import os
+import signal
 import subprocess
 import sys
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
 from pathlib import Path
 
-#: Matrix stages whose members are independent of each other, in dependency order.
-PARALLEL_GROUPS = ("ch6_train", "ch6_eval", "ch9_train", "ch9_eval", "ch9_ablation", "ch10_transfer", "ch10_ex_novo",
-                   "ch10_scalability", "ch11_eval", "ch12_train", "ch12_test")
 LOG_DIR = Path("data/logs")
-COMMIT_TRIES = 12
+#: Wall seconds of each stage (address -> s) measured by this runner on this machine.
+LOCAL_TIMES = LOG_DIR / "stage_seconds.json"
+#: The same, measured when the shipped results were made (README: the machine).
+SHIPPED_TIMES = Path("benchmarks/results/stage_seconds.json")
+COMMIT_TRIES = 60
 
 
-def _stages(group: str) -> list[tuple[str, str]]:
-    """(address, resolved cmd) of every member of a matrix stage, from DVC itself."""
-    from dvc.repo import Repo
+@dataclass
+class Step:
+    """One unit of the plan: a matrix stage's out-of-date members, or one stage."""
 
-    with Repo() as repo:
-        return [(s.addressing, s.cmd) for s in repo.index.stages if s.addressing.startswith(f"{group}@")]
+    name: str
+    members: list[str]
+    cmds: dict[str, str]
+    parallel: bool
+    seconds: dict[str, float | None] = field(default_factory=dict)
+
+    def estimate(self, jobs: int) -> float | None:
+        known = [s for s in self.seconds.values() if s is not None]
+        if len(known) < len(self.members):
+            return None
+        return sum(known) / (min(jobs, len(known)) if self.parallel else 1)
 
 
-def _upstream(addresses: list[str]) -> list[str]:
-    """Stages the members depend on that belong to no parallel group (e.g. ``ch12_operator``,
-    which makes the bags ``ch12_train@*`` reads), in DVC's graph."""
+# ----------------------------------------------------------------------------------------------
+# planning
+
+
+def _group(address: str) -> str:
+    return address.split("@")[0]
+
+
+def _is_training(stage) -> bool:
+    return bool((getattr(stage, "meta", None) or {}).get("training"))
+
+
+def _times() -> dict[str, float]:
+    out: dict[str, float] = {}
+    for path in (SHIPPED_TIMES, LOCAL_TIMES):  # local measurements win
+        if path.is_file():
+            out.update(json.loads(path.read_text()))
+    return out
+
+
+def _record_time(address: str, seconds: float) -> None:
+    LOG_DIR.mkdir(parents=True, exist_ok=True)
+    data = json.loads(LOCAL_TIMES.read_text()) if LOCAL_TIMES.is_file() else {}
+    data[address] = round(seconds, 1)
+    LOCAL_TIMES.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+
+
+def plan(mode: str) -> tuple[list[Step], list[str], dict[str, str]]:
+    """The steps ``mode`` runs, in order; for ``verify`` also the training stages that differ from
+    dvc.lock (then nothing can be verified) and the stages left out because an input is not
+    shipped (stage -> the input, or the upstream stage left out)."""
     import networkx as nx
     from dvc.repo import Repo
 
-    with Repo() as repo:
+    with Repo() as repo, repo.lock:
         graph = repo.index.graph  # edges run from a stage to the stages it depends on
-        up = set()
-        for stage in repo.index.stages:
-            if stage.addressing in addresses:
-                up |= {s.addressing for s in nx.descendants(graph, stage)}
-    return sorted(a for a in up if a.split("@")[0] not in PARALLEL_GROUPS)
+        stages = {s.addressing: s for s in repo.index.stages}
+        file_order = list(stages)
+        order = [s.addressing for s in reversed(list(nx.topological_sort(graph)))]
+        blocked: list[str] = []
+        unshipped: dict[str, str] = {}
+        if mode == "rebuild":
+            todo = set(order)
+        elif mode == "verify":
+            blocked = [a for a in order if _is_training(stages[a]) and stages[a].changed(allow_missing=True)]
+            todo = {a for a in order if not _is_training(stages[a])}
+            unshipped = _unshipped(order, todo, stages, graph)
+            todo -= set(unshipped)
+        else:
+            locked = _locked()
+            stale = {a for a in order if a not in locked or stages[a].changed(allow_missing=True)}
+            todo = set(stale)
+            for a in stale:  # everything downstream reruns once its inputs change
+                todo |= {s.addressing for s in nx.ancestors(graph, stages[a])}
+        deps = {a: {s.addressing for s in graph.successors(stages[a])} & todo for a in todo}
+        cmds = {a: stages[a].cmd for a in todo}
+    times = _times()
+
+    def unit(a: str) -> str:  # the members of a matrix stage run as one step, in parallel
+        return _group(a)
+
+    units: dict[str, list[str]] = {}
+    for a in order:
+        if a in todo:
+            units.setdefault(unit(a), []).append(a)
+    unit_deps = {u: {unit(d) for m in ms for d in deps[m]} - {u} for u, ms in units.items()}
+    for u, ms in units.items():
+        inner = {d for m in ms for d in deps[m]} & set(ms)
+        assert not inner, f"members of the matrix stage {u} depend on each other ({sorted(inner)}): run them in order"
+    steps = {u: Step(u, _population_order(ms), {m: cmds[m] for m in ms}, "@" in ms[0],
+                     {m: times.get(m) for m in ms}) for u, ms in units.items()}
+    # Kahn's algorithm, cheapest ready step first (unknown cost last, then dvc.yaml order)
+    listed = [unit(a) for a in file_order]
+    rank = {u: listed.index(u) for u in units}  # dvc.yaml's order
+    cost = {u: (s.estimate(1) is None, s.estimate(1) or 0.0, rank[u]) for u, s in steps.items()}
+    waiting = {u: set(d) for u, d in unit_deps.items()}
+    ready = [(cost[u], u) for u, d in waiting.items() if not d]
+    heapq.heapify(ready)
+    out: list[Step] = []
+    while ready:
+        _, u = heapq.heappop(ready)
+        out.append(steps[u])
+        for v, d in waiting.items():
+            if u in d:
+                d.discard(u)
+                if not d:
+                    heapq.heappush(ready, (cost[v], v))
+    return out, blocked, unshipped
 
 
-def _outdated(addresses: list[str]) -> list[str]:
-    from dvc.repo import Repo
+def _locked() -> set[str]:
+    """Addresses recorded in dvc.lock (a stage never run has none, whatever its outputs)."""
+    import yaml
 
-    with Repo() as repo:
-        return [a for a in addresses if repo.status(targets=[a])]
+    path = Path("dvc.lock")
+    if not path.is_file():
+        return set()
+    return set((yaml.safe_load(path.read_text()) or {}).get("stages", {}))
+
+
+def _unshipped(order, todo, stages, graph) -> dict[str, str]:
+    """Stages of ``todo`` (in topological ``order``) that cannot run from what is in the workspace:
+    an input that no stage of ``todo`` makes differs from dvc.lock (a DVC-cached artifact absent
+    from a fresh clone), or an upstream stage is itself left out."""
+    from dvc.dependency.param import ParamsDependency
+
+    out: dict[str, str] = {}
+    for a in order:
+        if a not in todo:
+            continue
+        upstream = [s for s in graph.successors(stages[a]) if s.addressing in todo]
+        made = [o.fs_path for s in upstream for o in s.outs]
+        left_out = [s.addressing for s in upstream if s.addressing in out]
+        if left_out:
+            out[a] = f"needs {left_out[0]}"
+            continue
+        for dep in stages[a].deps:
+            if isinstance(dep, ParamsDependency) or dep.fs_path in made or any(dep.fs_path.startswith(m + os.sep) for m in made):
+                continue
+            if dep.status():
+                out[a] = f"{os.path.relpath(dep.fs_path)} is not shipped (DVC cache only)"
+                break
+    return out
 
 
 def _population_order(addresses: list[str]) -> list[str]:
@@ -72,48 +204,225 @@ def _population_order(addresses: list[str]) -> list[str]:
     return sorted(addresses, key=seed_major) if all(a.startswith("ch9_train@") for a in addresses) else addresses
 
 
-def _run(address: str, cmd: str) -> tuple[str, int, float]:
-    LOG_DIR.mkdir(parents=True, exist_ok=True)
-    log = LOG_DIR / f"{address.replace('@', '_')}.log"
-    t0 = time.perf_counter()
-    with open(log, "w") as fh:
-        rc = subprocess.run(cmd, shell=True, stdout=fh, stderr=subprocess.STDOUT).returncode
-    for _ in range(COMMIT_TRIES if rc == 0 else 0):  # another member may hold DVC's lock briefly
-        rc = subprocess.run([sys.executable, "-m", "dvc", "commit", "-f", "-q", address]).returncode
+def _fmt(seconds: float | None) -> str:
+    if seconds is None:
+        return "?"
+    if seconds < 90:
+        return f"{seconds:.0f} s"
+    return f"{seconds / 60:.0f} min" if seconds < 5400 else f"{seconds / 3600:.1f} h"
+
+
+def describe(steps: list[Step], jobs: int, mode: str) -> str:
+    runs = sum(len(s.members) for s in steps)
+    total = [s.estimate(jobs) for s in steps]
+    known = sum(t for t in total if t is not None)
+    unknown = [s.name for s, t in zip(steps, total) if t is None]
+    lines = [f"{mode}: {len(steps)} stage(s), {runs} run(s), with {jobs} job(s); estimated {_fmt(known)}"
+             + (f" plus {len(unknown)} stage(s) never timed here" if unknown else "")]
+    for i, (s, t) in enumerate(zip(steps, total), 1):
+        what = f"{len(s.members)} runs in parallel" if s.parallel else "1 run"
+        lines.append(f"  {i:>2}. {s.name:<28} {what:<22} ~{_fmt(t)}")
+    lines.append(f"  logs: {LOG_DIR}/<stage>.log")
+    return "\n".join(lines)
+
+
+# ----------------------------------------------------------------------------------------------
+# running
+
+
+class Interrupted(Exception):
+    pass
+
+
+class Runner:
+    """Runs steps' members in worker processes, records them, and shows one progress line."""
+
+    def __init__(self, steps: list[Step], jobs: int, force: bool):
+        from tqdm import tqdm
+
+        self.steps, self.jobs, self.force = steps, jobs, force
+        self.children: set[subprocess.Popen] = set()
+        self.lock = threading.Lock()
+        self.stopping = False
+        self.done_runs = 0
+        self.total_runs = sum(len(s.members) for s in steps)
+        known = [t for s in steps for t in s.seconds.values() if t is not None]
+        self.default = sorted(known)[len(known) // 2] if known else 60.0
+        total = sum(t if t is not None else self.default for s in steps for t in s.seconds.values())
+        self.bar = tqdm(total=round(total), unit="s", unit_scale=False, dynamic_ncols=True, smoothing=0.05,
+                        bar_format="{desc} |{bar}| ETA {remaining}", file=sys.stderr)
+
+    def _popen(self, args, log) -> int:
+        with self.lock:
+            if self.stopping:
+                raise Interrupted
+            proc = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+                                    shell=isinstance(args, str))
+            self.children.add(proc)
+        try:
+            return proc.wait()
+        finally:
+            with self.lock:
+                self.children.discard(proc)
+
+    def _commit(self, address: str) -> int:
+        rc = 1
+        for _ in range(COMMIT_TRIES):  # another member may hold DVC's lock briefly
+            rc = subprocess.run([sys.executable, "-m", "dvc", "commit", "-f", "-q", address]).returncode
+            if rc == 0 or self.stopping:
+                break
+            time.sleep(5)
+        return rc
+
+    def run_member(self, step: Step, address: str) -> tuple[str, int]:
+        LOG_DIR.mkdir(parents=True, exist_ok=True)
+        log_path = LOG_DIR / f"{address.replace('@', '_')}.log"
+        t0 = time.perf_counter()
+        with open(log_path, "w") as log:
+            if step.parallel:
+                rc = self._popen(step.cmds[address], log)
+                rc = self._commit(address) if rc == 0 and not self.stopping else rc
+            else:
+                args = [sys.executable, "-m", "dvc", "repro", "--single-item", *(["-f"] if self.force else []), address]
+                rc = self._popen(args, log)
+        secs = time.perf_counter() - t0
         if rc == 0:
-            break
-        time.sleep(5)
-    return address, rc, time.perf_counter() - t0
+            _record_time(address, secs)
+        with self.lock:
+            self.done_runs += 1
+            est = step.seconds.get(address)
+            self.bar.update(round(est if est is not None else self.default))
+        return address, rc
+
+    def _describe(self, i: int, step: Step) -> None:
+        self.bar.set_description_str(f"stage {i}/{len(self.steps)} {step.name} · runs {self.done_runs}/{self.total_runs}")
+
+    def run(self) -> list[str]:
+        """Run every step in order; the members that failed (the run stops after their step).
+        Ctrl-C stops the workers' processes and raises :class:`Interrupted`."""
+        for i, step in enumerate(self.steps, 1):
+            todo = step.members if self.force else _still_outdated(step.members)
+            self._describe(i, step)
+            skipped = [m for m in step.members if m not in todo]
+            self.done_runs += len(skipped)
+            self.bar.update(round(sum(step.seconds[m] if step.seconds[m] is not None else self.default for m in skipped)))
+            if not todo:
+                continue
+            pool = ThreadPoolExecutor(max_workers=self.jobs if step.parallel else 1)  # threads only wait on processes
+            futures = [pool.submit(self.run_member, step, a) for a in todo]
+            try:
+                results = []
+                for f in futures:
+                    results.append(f.result())
+                    self._describe(i, step)
+            except (KeyboardInterrupt, Interrupted):
+                self.stop()
+                pool.shutdown(wait=True, cancel_futures=True)
+                raise Interrupted from None
+            pool.shutdown()
+            failed = [a for a, rc in results if rc]
+            if failed:
+                return failed
+        self.bar.set_description_str(f"stage {len(self.steps)}/{len(self.steps)} · runs {self.total_runs}/{self.total_runs}")
+        return []
+
+    def stop(self) -> None:
+        with self.lock:
+            self.stopping = True
+            for proc in list(self.children):
+                try:
+                    os.killpg(proc.pid, signal.SIGTERM)
+                except ProcessLookupError:
+                    pass
+        for proc in list(self.children):
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+
+
+def _still_outdated(addresses: list[str]) -> list[str]:
+    """Members that still differ from dvc.lock (an upstream rerun may have changed nothing)."""
+    from dvc.repo import Repo
+
+    with Repo() as repo, repo.lock:
+        stages = {s.addressing: s for s in repo.index.stages}
+        locked = _locked()
+        return [a for a in addresses if a not in locked or stages[a].changed(allow_missing=True)]
+
+
+def _tracked_changes() -> list[str]:
+    """Files that differ from the commit (dvc.lock and git-tracked outputs included), and new ones."""
+    out = subprocess.run(["git", "status", "--porcelain"], capture_output=True, text=True, check=True).stdout
+    return [line[3:] for line in out.splitlines()]
+
+
+def _push() -> None:
+    remote = subprocess.run([sys.executable, "-m", "dvc", "remote", "default"], capture_output=True, text=True)
+    name = remote.stdout.strip()
+    if remote.returncode or not name:
+        return
+    proc = subprocess.run([sys.executable, "-m", "dvc", "push", "-q"], capture_output=True, text=True)
+    print(f"dvc push to '{name}': " + ("done" if proc.returncode == 0 else
+                                     f"incomplete (rc {proc.returncode}): {proc.stderr.strip().splitlines()[-1:]}"))
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--mode", choices=("repro", "verify", "rebuild"), default="repro")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--dry", action="store_true", help="list what would run in parallel, run nothing")
+    ap.add_argument("--dry", action="store_true", help="print the plan and its estimated cost, run nothing")
+    ap.add_argument("--no-push", action="store_true", help="do not push the DVC cache to the default remote")
     args = ap.parse_args(argv)
-    for group in PARALLEL_GROUPS:
-        members = dict(_stages(group))
-        todo = _population_order(_outdated(list(members)))
-        print(f"{group}: {len(todo)} of {len(members)} out of date" + (f", running with {args.jobs} jobs" if todo else ""))
-        if args.dry or not todo:
-            continue
-        before = _upstream(todo)
-        if before and subprocess.run([sys.executable, "-m", "dvc", "repro", *before]).returncode:
-            print(f"stopping: {', '.join(before)} (needed by {group}) failed", file=sys.stderr)
+    t0 = time.perf_counter()
+    if args.mode == "verify":
+        dirty = _tracked_changes()
+        if dirty:
+            print(f"verify: the working tree differs from the commit before anything ran ({', '.join(dirty[:5])}"
+                  f"{', ...' if len(dirty) > 5 else ''}); commit or restore them first", file=sys.stderr)
             return 1
-        failed = []
-        with ThreadPoolExecutor(max_workers=args.jobs) as pool:  # threads only wait on processes
-            for address, rc, secs in pool.map(lambda a: _run(a, members[a]), todo):
-                print(f"  {address}: {'done' if rc == 0 else f'FAILED (rc {rc})'} in {secs:.0f} s")
-                if rc:
-                    failed.append(address)
-        if failed:
-            logs = ", ".join(str(LOG_DIR / f"{a.replace('@', '_')}.log") for a in failed)
-            print(f"stopping: {len(failed)} stage(s) failed; see {logs}", file=sys.stderr)
-            return 1
+    steps, blocked, unshipped = plan(args.mode)
+    if blocked:
+        print(f"verify: {len(blocked)} training stage(s) differ from dvc.lock ({', '.join(blocked[:4])}"
+              f"{', ...' if len(blocked) > 4 else ''}): the shipped policies are not what the code and "
+              "params train; run `make repro` first", file=sys.stderr)
+        return 1
+    for a, why in unshipped.items():
+        print(f"verify: leaving out {a}: {why}", file=sys.stderr)
+    if not steps:
+        print(f"every stage matches dvc.lock: nothing to run ({time.perf_counter() - t0:.0f} s)")
+        return 0
+    print(describe(steps, args.jobs, args.mode), flush=True)
     if args.dry:
         return 0
-    return subprocess.run([sys.executable, "-m", "dvc", "repro"]).returncode
+    runner = Runner(steps, args.jobs, force=args.mode != "repro")
+    try:
+        failed = runner.run()
+    except (KeyboardInterrupt, Interrupted):
+        runner.stop()
+        runner.bar.close()
+        print(f"\ninterrupted: {runner.done_runs} of {runner.total_runs} runs finished and recorded; "
+              f"run `make {args.mode}` again to go on (trainings resume from their last resume point)", file=sys.stderr)
+        return 130
+    runner.bar.close()
+    if failed:
+        logs = ", ".join(str(LOG_DIR / f"{a.replace('@', '_')}.log") for a in failed)
+        print(f"stopping: {len(failed)} run(s) failed; see {logs}", file=sys.stderr)
+        return 1
+    print(f"{args.mode}: {runner.total_runs} run(s) done in {_fmt(time.perf_counter() - t0)}")
+    if args.mode == "verify":
+        changed = _tracked_changes()
+        if changed:
+            print(f"verify: {len(changed)} output(s) differ from the commit: {', '.join(changed[:10])}"
+                  f"{', ...' if len(changed) > 10 else ''} (`git diff` shows how)", file=sys.stderr)
+            return 1
+        print(f"verify: dvc.lock and the tracked outputs of {runner.total_runs} re-derived run(s) are "
+              "byte-identical to the commit" + (f"; {len(unshipped)} stage(s) left out (above)" if unshipped else ""))
+        if unshipped:
+            return 1
+    elif not args.no_push:
+        _push()
+    return 0
 
 
 if __name__ == "__main__":

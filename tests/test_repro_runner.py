@@ -1,0 +1,155 @@
+"""`make repro` / `make verify` / `make rebuild` (pipeline/repro.py) on a tiny real DVC project.
+
+The project has a cheap stage, a training matrix (a DVC-cached model and a git-tracked policy per
+member, like the thesis' trainings), and a summary downstream; the runner is the repository's own
+file, run as a process in that project. Covers the plan and its cost, cheapest-first order, the
+fresh-clone no-op (DVC-cached outputs absent), verify's byte comparison, and Ctrl-C.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT
+
+DVC_YAML = """\
+stages:
+  summary:
+    cmd: python -c "import pathlib as p; t=sorted(x.read_text() for x in p.Path('train').glob('*.txt')); p.Path('summary.txt').write_text('|'.join(t))"
+    deps:
+      - train
+    outs:
+      - summary.txt:
+          cache: false
+  train:
+    meta: {training: true}
+    matrix:
+      seed: [0, 1]
+    cmd: python -c "import pathlib as p; p.Path('models').mkdir(exist_ok=True); p.Path('train').mkdir(exist_ok=True); p.Path('models/s${item.seed}.bin').write_bytes(b'${item.seed}'*1000); p.Path('train/s${item.seed}.txt').write_text('policy ${item.seed} ' + p.Path('params.yaml').read_text().split()[-1])"
+    params:
+      - lr
+    outs:
+      - models/s${item.seed}.bin
+      - train/s${item.seed}.txt:
+          cache: false
+  cheap:
+    cmd: python -c "import pathlib as p; p.Path('cheap.txt').write_text('cheap')"
+    outs:
+      - cheap.txt:
+          cache: false
+"""
+
+
+def _env() -> dict:
+    env = dict(os.environ)
+    env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env.get('PATH', '')}"
+    return env
+
+
+def _sh(args, cwd, check=True):
+    proc = subprocess.run(args, cwd=cwd, env=_env(), capture_output=True, text=True)
+    if check and proc.returncode:
+        raise AssertionError(f"{args} failed ({proc.returncode}):\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+def _repro(cwd, *args, check=True):
+    return _sh([sys.executable, "pipeline/repro.py", "--jobs", "2", "--no-push", *args], cwd, check=check)
+
+
+@pytest.fixture
+def project(tmp_path):
+    (tmp_path / "pipeline").mkdir()
+    shutil.copy2(ROOT / "pipeline" / "repro.py", tmp_path / "pipeline" / "repro.py")
+    (tmp_path / "dvc.yaml").write_text(DVC_YAML)
+    (tmp_path / "params.yaml").write_text("lr: 1\n")
+    (tmp_path / "benchmarks" / "results").mkdir(parents=True)
+    (tmp_path / "benchmarks" / "results" / "stage_seconds.json").write_text(
+        json.dumps({"summary": 1.0, "train@0": 600.0, "train@1": 600.0, "cheap": 5.0}))
+    _sh(["git", "init", "-q"], tmp_path)
+    _sh(["git", "config", "user.email", "t@t"], tmp_path)
+    _sh(["git", "config", "user.name", "t"], tmp_path)
+    _sh([sys.executable, "-m", "dvc", "init", "-q"], tmp_path)
+    (tmp_path / ".gitignore").write_text("data/logs/\n")
+    return tmp_path
+
+
+def _commit_all(cwd):
+    _sh(["git", "add", "-A"], cwd)
+    _sh(["git", "commit", "-qm", "results"], cwd)
+
+
+def test_plan_prints_cost_and_runs_cheap_stages_first(project):
+    out = _repro(project, "--dry").stdout
+    lines = [m.group(1) for m in re.finditer(r"^\s+\d+\. (\S+)", out, re.M)]
+    assert lines == ["cheap", "train", "summary"], out
+    # 2 x 600 s of training on 2 jobs, + 5 s + 1 s
+    assert "3 stage(s), 4 run(s), with 2 job(s); estimated 10 min" in out, out
+    assert not (project / "cheap.txt").exists()  # --dry runs nothing
+
+
+def test_fresh_clone_is_a_no_op_and_a_params_change_reruns_what_it_touches(project):
+    _repro(project)
+    assert (project / "summary.txt").read_text() == "policy 0 1|policy 1 1"
+    assert "nothing to run" in _repro(project).stdout
+    _commit_all(project)
+    clone = project.parent / "clone"
+    _sh(["git", "clone", "-q", str(project), str(clone)], project.parent)
+    assert not (clone / "models" / "s0.bin").exists()  # DVC-cached: not in a clone
+    assert "every stage matches dvc.lock: nothing to run" in _repro(clone).stdout
+    (clone / "params.yaml").write_text("lr: 2\n")
+    out = _repro(clone).stdout
+    assert "2 stage(s), 3 run(s)" in out and "cheap" not in out.split("logs:")[0], out
+    assert (clone / "summary.txt").read_text() == "policy 0 2|policy 1 2"
+    times = json.loads((clone / "data" / "logs" / "stage_seconds.json").read_text())
+    assert set(times) == {"train@0", "train@1", "summary"}
+
+
+def test_verify_rederives_downstream_of_training_byte_for_byte(project):
+    _repro(project)
+    _commit_all(project)
+    out = _repro(project, "--mode", "verify")
+    assert "2 stage(s), 2 run(s)" in out.stdout  # cheap and summary; the trainings are kept
+    assert "byte-identical to the commit" in out.stdout
+    # a committed result the code does not produce is caught, and named
+    (project / "summary.txt").write_text("policy 0 1|policy 1 9")
+    _commit_all(project)
+    bad = _repro(project, "--mode", "verify", check=False)
+    assert bad.returncode == 1 and "1 output(s) differ from the commit: summary.txt" in bad.stderr, bad.stderr
+    # shipped policies that the params no longer train: nothing can be verified
+    _sh(["git", "checkout", "-q", "summary.txt"], project)
+    (project / "params.yaml").write_text("lr: 3\n")
+    _commit_all(project)
+    stale = _repro(project, "--mode", "verify", check=False)
+    assert stale.returncode == 1 and "2 training stage(s) differ from dvc.lock" in stale.stderr, stale.stderr
+
+
+def test_ctrl_c_stops_the_runs_with_one_line(project):
+    text = (project / "dvc.yaml").read_text().replace(
+        "p.Path('models/s${item.seed}.bin')", "__import__('time').sleep(120) or p.Path('models/s${item.seed}.bin')")
+    (project / "dvc.yaml").write_text(text)
+    proc = subprocess.Popen([sys.executable, "pipeline/repro.py", "--jobs", "2", "--no-push"], cwd=project, env=_env(),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.time() + 60
+    while time.time() < deadline and not (project / "data" / "logs" / "train_1.log").exists():
+        time.sleep(0.2)
+    time.sleep(1.0)
+    os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C in a terminal sends to the foreground job
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, (out, err)
+    assert "Traceback" not in err
+    lines = [l for l in err.splitlines() if l.startswith("interrupted:")]
+    assert len(lines) == 1 and "run `make repro` again to go on" in lines[0], err
+    assert (project / "cheap.txt").exists() and not (project / "summary.txt").exists()
+    left = subprocess.run(["pgrep", "-f", "sleep\\(120\\)"], capture_output=True, text=True).stdout.split()
+    assert not left, f"training processes left running: {left}"
