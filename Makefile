@@ -11,7 +11,7 @@ export MPLBACKEND := Agg
 # No on-screen GL anywhere; the one rendering stage (Figure 9.10) asks for EGL itself.
 export MUJOCO_GL := disable
 
-.PHONY: repro test bench venv clean-venv
+.PHONY: repro verify rebuild test bench venv clean-venv
 
 venv: $(STAMP)
 
@@ -24,10 +24,18 @@ $(STAMP): requirements.lock pyproject.toml
 	$(BIN)/python -c "from selfconf.planning.sbl import stray_libraries as s; [p.unlink() for p in s()]"
 	touch $(STAMP)
 
-# dvc repro, with the training/evaluation matrices run in parallel processes (pipeline/repro.py).
+# pipeline/repro.py: the plan and its cost, then dvc repro with the matrices in parallel processes.
+# repro: what is out of date (a fresh clone with the shipped results: nothing); verify: re-derive
+# everything downstream of training from the shipped policies and compare bytes; rebuild: all.
 JOBS ?= $(shell nproc)
 repro: $(STAMP)
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python pipeline/repro.py --jobs $(JOBS)
+
+verify: $(STAMP)
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python pipeline/repro.py --mode verify --jobs $(JOBS)
+
+rebuild: $(STAMP)
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python pipeline/repro.py --mode rebuild --jobs $(JOBS)
 
 test: $(STAMP)
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python -m pytest -q

@@ -1006,3 +1006,52 @@ stages:
     outs:
       - ${report.output}:
           cache: false
+
+# `dvc plots show` / `dvc plots diff`: the learning curves of the chapters whose training logs are shipped
+# (git-tracked); Chapters 6, 10 and 12 join when they are re-run with their logs tracked. The ablation's
+# logs are not plotted: their rows gain diagnostics after the warm-up, which DVC's renderer refuses.
+plots:
+  - Figure 9.3 (seed 0) training reward:
+      template: linear
+      x: episode
+      y_label: episode reward
+      x_label: episode
+      y:
+          data/ch9/train/case1_s0/episodes.json: reward
+          data/ch9/train/case2_s0/episodes.json: reward
+          data/ch9/train/case3_s0/episodes.json: reward
+          data/ch9/train/case4_s0/episodes.json: reward
+          data/ch9/train/case2_random_init_s0/episodes.json: reward
+          data/ch9/train/case4_random_init_s0/episodes.json: reward
+  - Chapter 9 training collisions per episode (seed 0):
+      template: linear
+      x: episode
+      y_label: collision steps
+      x_label: episode
+      y:
+          data/ch9/train/case1_s0/episodes.json: collisions
+          data/ch9/train/case2_s0/episodes.json: collisions
+          data/ch9/train/case3_s0/episodes.json: collisions
+          data/ch9/train/case4_s0/episodes.json: collisions
+          data/ch9/train/case2_random_init_s0/episodes.json: collisions
+          data/ch9/train/case4_random_init_s0/episodes.json: collisions
+  - Figure 9.4 (seed 0) TD loss:
+      template: linear
+      x: episode
+      y_label: mean TD loss
+      x_label: episode
+      y:
+          data/ch9/train/case1_s0/episodes.json: loss
+          data/ch9/train/case2_s0/episodes.json: loss
+          data/ch9/train/case3_s0/episodes.json: loss
+          data/ch9/train/case4_s0/episodes.json: loss
+          data/ch9/train/case2_random_init_s0/episodes.json: loss
+          data/ch9/train/case4_random_init_s0/episodes.json: loss
+  - Chapter 11 Case C and Chapter 13 VT6 training reward:
+      template: linear
+      x: episode
+      y_label: episode reward
+      x_label: episode
+      y:
+          data/ch11/train/case_c_s0/episodes.json: reward
+          data/ch13/train/vt6_s0/episodes.json: reward
