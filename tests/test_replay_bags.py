@@ -92,6 +92,27 @@ def test_custom_joint_names_reordering_and_bare_mcap(tmp_path):
         read_joint_states(path, "/js", joint_names=["wrist", "j1"])
 
 
+def test_standard_driver_joint_names_are_matched_by_number(tmp_path):
+    """A recording of the real arm names its joints joint_1..joint_6 (ROS drivers of six-axis arms),
+    in any order: read as j1..j6 by joint number; a scheme that does not number each joint once is
+    refused naming what it found."""
+    pos = np.arange(12, dtype=float).reshape(2, 6)
+    names = ("joint_3", "joint_1", "joint_2", "joint_6", "joint_4", "joint_5")
+    path = _raw_joint_bag(tmp_path / "drv", [10, 20], names, pos)
+    t, q = read_joint_states(path, "/js", joint_names=("j1", "j2", "j3", "j4", "j5", "j6"))
+    np.testing.assert_array_equal(q, pos[:, [1, 2, 0, 4, 5, 3]])
+    for other in (("J1", "J2", "J3", "J4", "J5", "J6"), ("axis_1", "axis_2", "axis_3", "axis_4", "axis_5", "axis_6")):
+        back = read_joint_states(_raw_joint_bag(tmp_path / other[0], [10, 20], other, pos), "/js",
+                                 joint_names=("j1", "j2", "j3", "j4", "j5", "j6"))[1]
+        np.testing.assert_array_equal(back, pos)
+    twice = _raw_joint_bag(tmp_path / "twice", [10], ("a_1", "b_1", "joint_2", "joint_3", "joint_4", "joint_5"), pos[:1])
+    with pytest.raises(ValueError, match=r"joint\(s\) \['j1', .*names \['a_1', 'b_1'.*by joint number"):
+        read_joint_states(twice, "/js", joint_names=("j1", "j2", "j3", "j4", "j5", "j6"))
+    mixed = _raw_joint_bag(tmp_path / "mixed", [10], ("j1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6"), pos[:1])
+    with pytest.raises(ValueError, match="missing from a message"):  # j1 by name, the rest not: no guessing
+        read_joint_states(mixed, "/js", joint_names=("j1", "j2", "j3", "j4", "j5", "j6"))
+
+
 def test_names_vary_per_message_reordered_by_name(tmp_path):
     names = [("a", "b", "c"), ("c", "a", "b"), ("b", "c", "a", "gripper")]
     pos = [[1, 2, 3], [3, 1, 2], [2, 3, 1, 9]]

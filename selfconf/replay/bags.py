@@ -22,6 +22,7 @@ raises ``FileNotFoundError`` or ``ValueError`` naming the bag and what is wrong.
 
 from __future__ import annotations
 
+import re
 import shutil
 import struct
 from pathlib import Path
@@ -182,23 +183,49 @@ def _ordered(path, topic: str, stamps: np.ndarray, x: np.ndarray, what: str) -> 
     return stamps / 1e9, x
 
 
+def _joint_number(name: str) -> int | None:
+    """The joint number a name ends with (``j3``, ``J3``, ``joint_3``, ``joint3``, ``axis_3``, ``A3``
+    -> 3), else None."""
+    m = re.search(r"(?:^|[^0-9])([1-9][0-9]*)$", name)
+    return int(m.group(1)) if m else None
+
+
+def _columns(names: tuple[str, ...], want: list[str]) -> list[int] | None:
+    """Column of each wanted joint in a message's ``names``: by name, else (every wanted joint
+    missing by name) by joint number, when the message names each number once."""
+    if all(j in names for j in want):
+        return [names.index(j) for j in want]
+    numbers = [_joint_number(n) for n in names]
+    wanted = [_joint_number(j) for j in want]
+    if None in wanted or None in numbers or len(set(numbers)) != len(numbers) or not set(wanted) <= set(numbers):
+        return None
+    if any(j in names for j in want):  # some by name, some not: a different robot, not a naming scheme
+        return None
+    return [numbers.index(k) for k in wanted]
+
+
 def read_joint_states(path, topic: str, joint_names: Sequence[str] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(t_s (n,), q (n, k)) of the ``sensor_msgs/JointState`` messages on ``topic`` of a ROS 2 or
     ROS 1 bag, sorted by header stamp. With ``joint_names`` the columns are those joints, found by
-    each message's ``name`` field (ValueError if one is missing); without, the positions as stored,
-    which then must have the same number and names of joints in every message."""
+    each message's ``name`` field; a recording that names its joints by another scheme with the same
+    numbers (``joint_1``..``joint_6``, what ROS drivers of six-axis arms publish, ``J1``, ``axis_1``,
+    ``A1`` for ``j1``..``j6``) is matched by joint number. ValueError if a joint is not found.
+    Without ``joint_names``, the positions as stored, which then must have the same number and names
+    of joints in every message."""
     t, msgs = _read(path, topic, JOINT_MSGTYPE, lambda m: (tuple(m.name), np.asarray(m.position, np.float64)))
     if joint_names is not None:
         want = list(joint_names)
         rows = []
         for names, pos in msgs:
-            missing = [j for j in want if j not in names]
-            if missing:
+            cols = _columns(names, want)
+            if cols is None:
+                missing = [j for j in want if j not in names]
                 raise ValueError(f"bag {path}: topic {topic!r}: joint(s) {missing} missing from a message "
-                                 f"with names {list(names)}")
+                                 f"with names {list(names)} (matched by name, or by joint number when every "
+                                 "name ends in a distinct one: joint_1, J1, axis_1)")
             if len(pos) != len(names):
                 raise ValueError(f"bag {path}: topic {topic!r}: {len(pos)} positions for {len(names)} names")
-            rows.append(pos[[names.index(j) for j in want]])
+            rows.append(pos[cols])
         q = np.array(rows).reshape(len(rows), len(want))
     else:
         if len({len(pos) for _, pos in msgs}) > 1:
