@@ -413,3 +413,34 @@ def test_every_order_claim_printing_thesis_values_passes_the_scale_rule():
         if spec["kind"] == "order" and "thesis" in spec:
             r = evaluate(spec, metrics)
             assert r.verdict == "not yet run" or "scale: " in r.why, cid
+
+
+def test_freshness_names_the_params_and_code_a_stage_ran_with(tmp_path):
+    """dvc.lock against the workspace: a changed leaf param (numbers compared by value, as DVC's
+    YAML 1.2 reads 2.5e4), a changed Python dependency, and the report stage itself left out."""
+    import hashlib
+
+    from selfconf.report import freshness
+
+    code = tmp_path / "train.py"
+    code.write_text("print(1)\n")
+    md5 = hashlib.md5(code.read_bytes()).hexdigest()
+    (tmp_path / "params.yaml").write_text("ch9:\n  env: {action_bound: 1.0, dt: 2.5e4}\n  seeds: [0, 1]\nch5: {k: 3}\n")
+    lock = {"schema": "2.0", "stages": {
+        "ch9_train@case1-0": {"cmd": "x", "deps": [{"path": "train.py", "md5": md5}],
+                              "params": {"params.yaml": {"ch9.env": {"action_bound": "speed_limits", "dt": 25000.0},
+                                                         "ch9.seeds": [0, 1]}}},
+        "ch5_smc": {"cmd": "y", "params": {"params.yaml": {"ch5.k": 3}}},
+        "report": {"cmd": "z", "params": {"params.yaml": {"ch5.k": 4}}}}}
+    (tmp_path / "dvc.lock").write_text(yaml.safe_dump(lock))
+    stale = freshness.stale_stages(tmp_path / "dvc.lock", tmp_path / "params.yaml")
+    assert stale == {"ch9_train@case1-0": {"params": ["ch9.env.action_bound"], "code": []}}
+    code.write_text("print(2)\n")
+    stale = freshness.stale_stages(tmp_path / "dvc.lock", tmp_path / "params.yaml")
+    assert stale["ch9_train@case1-0"]["code"] == ["train.py"]
+    text = "\n".join(freshness.section(tmp_path / "dvc.lock", tmp_path / "params.yaml"))
+    assert "| ch9 | 1 | `ch9.env.action_bound` | `train.py` |" in text and "ch5" not in text.split("|---|")[1]
+    (tmp_path / "params.yaml").write_text("ch9:\n  env: {action_bound: speed_limits, dt: 2.5e4}\n  seeds: [0, 1]\nch5: {k: 3}\n")
+    code.write_text("print(1)\n")
+    assert "ran with the current `params.yaml` and code" in "\n".join(
+        freshness.section(tmp_path / "dvc.lock", tmp_path / "params.yaml"))

@@ -19,6 +19,7 @@ from typing import Callable
 import yaml
 
 from selfconf.config import ReportCfg
+from selfconf.report import freshness
 from selfconf.report import verdicts_ch6, verdicts_ch9, verdicts_ch10, verdicts_ch11, verdicts_ch12
 from selfconf.report.claims import VERDICTS, ClaimResult, Metrics, MissingMetrics, evaluate, load_evaluators, rel_diff
 
@@ -314,6 +315,7 @@ def render(cfg: ReportCfg, metrics_root: str | Path, deviations_path: str | Path
         *chapter_9_ablation_section(load_yaml(cfg.reference), metrics),
         *chapter_6_section(metrics),
         *chapter_11_section(claims, metrics),
+        *freshness.section(),
         *deviations_section(deviations_path),
     ]
     return "\n".join(lines).rstrip("\n") + "\n"
