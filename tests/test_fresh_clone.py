@@ -69,10 +69,17 @@ def test_fresh_clone_plan_reruns_only_what_is_behind(clone):
                           capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     planned = set(re.findall(r"^\s+\d+\. (\S+)", proc.stdout, re.M))
-    # nothing of the chapters that are shipped up to date: Chapter 2 and 5 and the Chapter 9 ablation
-    shipped = {s.split("@")[0] for s in ("ch2_trajectories", "ch5_smc", "ch5_vga", "ch5_comau", "ch5_profiles",
-                                           "ch5_adrc", "ch5_sensitivity", "ch9_ablation")}
+    # nothing of the chapters shipped up to date (Chapters 2 and 5), although numba's caches are absent
+    shipped = {"ch2_trajectories", "ch5_smc", "ch5_vga", "ch5_comau", "ch5_profiles", "ch5_adrc", "ch5_sensitivity"}
     assert not planned & shipped, proc.stdout
+    # of the ablation, exactly the variants that were never run (not in dvc.lock): the shipped ones count
+    import yaml
+
+    locked = set(yaml.safe_load((clone / "dvc.lock").read_text())["stages"])
+    variants = yaml.safe_load((clone / "params.yaml").read_text())["ch9_ablation"]["variants"]
+    never = [v for v in variants if f"ch9_ablation@{v}" not in locked and f"ch9_ablation@{v}" not in behind]
+    line = re.search(r"^\s+\d+\. ch9_ablation\s+(\d+) runs?", proc.stdout, re.M)
+    assert (int(line.group(1)) if line else 0) == len(never), (never, proc.stdout)
     groups_behind = {s.split("@")[0] for s in behind}
     if not behind:
         assert "every stage matches dvc.lock: nothing to run" in proc.stdout, proc.stdout
