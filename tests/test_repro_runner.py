@@ -151,5 +151,11 @@ def test_ctrl_c_stops_the_runs_with_one_line(project):
     lines = [l for l in err.splitlines() if l.startswith("interrupted:")]
     assert len(lines) == 1 and "run `make repro` again to go on" in lines[0], err
     assert (project / "cheap.txt").exists() and not (project / "summary.txt").exists()
-    left = subprocess.run(["pgrep", "-f", "sleep\\(120\\)"], capture_output=True, text=True).stdout.split()
+    left = []
+    for proc_dir in Path("/proc").iterdir():  # the sleeping "trainings" must be gone
+        try:
+            if proc_dir.name.isdigit() and b"sleep(120)" in (proc_dir / "cmdline").read_bytes():
+                left.append(proc_dir.name)
+        except OSError:
+            pass
     assert not left, f"training processes left running: {left}"
