@@ -125,21 +125,18 @@ def plan(mode: str) -> tuple[list[Step], list[str], dict[str, str]]:
         cmds = {a: stages[a].cmd for a in todo}
     times = _times()
 
-    def unit(a: str) -> str:  # the members of a matrix stage run as one step, in parallel
-        return _group(a)
-
-    units: dict[str, list[str]] = {}
+    units: dict[str, list[str]] = {}  # a matrix stage's members run as one step, in parallel
     for a in order:
         if a in todo:
-            units.setdefault(unit(a), []).append(a)
-    unit_deps = {u: {unit(d) for m in ms for d in deps[m]} - {u} for u, ms in units.items()}
+            units.setdefault(_group(a), []).append(a)
+    unit_deps = {u: {_group(d) for m in ms for d in deps[m]} - {u} for u, ms in units.items()}
     for u, ms in units.items():
         inner = {d for m in ms for d in deps[m]} & set(ms)
         assert not inner, f"members of the matrix stage {u} depend on each other ({sorted(inner)}): run them in order"
     steps = {u: Step(u, _population_order(ms), {m: cmds[m] for m in ms}, "@" in ms[0],
                      {m: times.get(m) for m in ms}) for u, ms in units.items()}
     # Kahn's algorithm, cheapest ready step first (unknown cost last, then dvc.yaml order)
-    listed = [unit(a) for a in file_order]
+    listed = [_group(a) for a in file_order]
     rank = {u: listed.index(u) for u in units}  # dvc.yaml's order
     cost = {u: (s.estimate(1) is None, s.estimate(1) or 0.0, rank[u]) for u, s in steps.items()}
     waiting = {u: set(d) for u, d in unit_deps.items()}
@@ -202,6 +199,11 @@ def _population_order(addresses: list[str]) -> list[str]:
         return (int(seed), case) if group == "ch9_train" and seed.isdigit() else (0, a)
 
     return sorted(addresses, key=seed_major) if all(a.startswith("ch9_train@") for a in addresses) else addresses
+
+
+def _some(items: list[str], n: int) -> str:
+    """The first ``n`` of ``items``, comma-separated, with ', ...' when there are more."""
+    return ", ".join(items[:n]) + (", ..." if len(items) > n else "")
 
 
 def _fmt(seconds: float | None) -> str:
@@ -378,14 +380,13 @@ def main(argv=None) -> int:
     if args.mode == "verify":
         dirty = _tracked_changes()
         if dirty:
-            print(f"verify: the working tree differs from the commit before anything ran ({', '.join(dirty[:5])}"
-                  f"{', ...' if len(dirty) > 5 else ''}); commit or restore them first", file=sys.stderr)
+            print(f"verify: the working tree differs from the commit before anything ran ({_some(dirty, 5)}); "
+                  "commit or restore them first", file=sys.stderr)
             return 1
     steps, blocked, unshipped = plan(args.mode)
     if blocked:
-        print(f"verify: {len(blocked)} training stage(s) differ from dvc.lock ({', '.join(blocked[:4])}"
-              f"{', ...' if len(blocked) > 4 else ''}): the shipped policies are not what the code and "
-              "params train; run `make repro` first", file=sys.stderr)
+        print(f"verify: {len(blocked)} training stage(s) differ from dvc.lock ({_some(blocked, 4)}): the shipped "
+              "policies are not what the code and params train; run `make repro` first", file=sys.stderr)
         return 1
     for a, why in unshipped.items():
         print(f"verify: leaving out {a}: {why}", file=sys.stderr)
@@ -413,8 +414,8 @@ def main(argv=None) -> int:
     if args.mode == "verify":
         changed = _tracked_changes()
         if changed:
-            print(f"verify: {len(changed)} output(s) differ from the commit: {', '.join(changed[:10])}"
-                  f"{', ...' if len(changed) > 10 else ''} (`git diff` shows how)", file=sys.stderr)
+            print(f"verify: {len(changed)} output(s) differ from the commit: {_some(changed, 10)} "
+                  "(`git diff` shows how)", file=sys.stderr)
             return 1
         print(f"verify: dvc.lock and the tracked outputs of {runner.total_runs} re-derived run(s) are "
               "byte-identical to the commit" + (f"; {len(unshipped)} stage(s) left out (above)" if unshipped else ""))
