@@ -187,7 +187,8 @@ stages:
       - ch6.episode
       - ch6.naf
     outs:
-      - ${data_dir}/ch6/train/cost${item.cost}_s${item.seed}
+      - ${data_dir}/ch6/train/cost${item.cost}_s${item.seed}:
+          cache: false
       - ${data_dir}/ch6/models/cost${item.cost}_s${item.seed}
 
   ch6_eval:
@@ -794,7 +795,8 @@ stages:
       - ch12.scene
       - ch12.operator.idle_s
     outs:
-      - ${data_dir}/ch12/train/drl_s${item.seed}
+      - ${data_dir}/ch12/train/drl_s${item.seed}:
+          cache: false
       - ${data_dir}/ch12/models/drl_s${item.seed}
 
   ch12_test:

@@ -233,7 +233,9 @@ ch13:                      # Chapter 13: the Epson VT6 (Table 13.1) and the repl
   epsilon: 0.10            # ours: Sec 11.4's 0.16 m scaled with the VT6 scene (x0.63); planner and hold-off: ch11
   weld: {n_points: 8, radius: 0.08, tolerance: 0.03, n_steps: 900, n_runs: 1, seed_offset: 31000}
   bridge: {host: 127.0.0.1, port: 0, clock: external, stream_every: 1, latency_steps: 0, speed: 50.0, accel: 50.0, settle_s: 10.0}
-  replay: {virtual_topic: /virtual/joint_states, real_topic: /real/joint_states, real_bag: "", rate_hz: 100.0, max_lag_s: 3.0}
+  replay: {virtual_topic: /virtual/joint_states, real_topic: /real/joint_states, real_bag: "",
+           real_joint_names: [],   # the recording's names of J1..J6 in order; []: j1..j6 or by number (joint_1..joint_6)
+           rate_hz: 100.0, max_lag_s: 3.0}
 
 ch12:                      # Chapter 12: UR5 teleoperation, NAF (Table 12.1) against MPC (Sec 12.4)
   episodes: 700            # Sec 12.3
@@ -241,8 +243,8 @@ ch12:                      # Chapter 12: UR5 teleoperation, NAF (Table 12.1) aga
   resume_every: 50
   reward: {c1: 1000.0, c2: 200.0, c3: 60.0, delta: 0.1, p: 8.0, d_ref: 0.1, k_r: 2.0}   # Table 12.1 (k_r: Eq 9.10)
   env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 190.0,     # Table 12.1, Sec 12.2.1
-        action_bound: speed_limits}   # D9.11
-  naf: {buffer_size: 252000}   # a whole training (700 x 360); the rest as Chapter 9
+        action_bound: 1.0}   # qdot* within +-1 rad/s, as ch9.env (D9.11); the MPC keeps the UR5's speed limits
+  naf: {buffer_size: 252000, learning_rate_final: 1.0e-5}   # a whole training (700 x 360); eta's decay as ch9.naf (D9.15); the rest the defaults of Table 9.1
   scene:                   # ours (Figures 12.1-12.2 give no sizes): robot frame, z up, operator at +y
     pedestal_height: 0.25
     table_size: [1.6, 1.2]

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 
 from selfconf.config import load_params
+from selfconf.errors import run_main
 from selfconf.rl.transfer import source_of, train_transfer
 
 
@@ -30,4 +31,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

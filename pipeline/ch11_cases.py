@@ -12,6 +12,7 @@ import argparse
 from pathlib import Path
 
 from selfconf.config import load_params
+from selfconf.errors import run_main
 from selfconf.io import save_npz
 from selfconf.planning import cases
 from selfconf.planning.scenarios import load_policy
@@ -30,4 +31,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

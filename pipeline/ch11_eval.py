@@ -13,6 +13,7 @@ import argparse
 from pathlib import Path
 
 from selfconf.config import load_params
+from selfconf.errors import run_main
 from selfconf.planning.protocol import STRATEGIES, evaluate
 from selfconf.planning.scenarios import scenario
 
@@ -32,4 +33,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

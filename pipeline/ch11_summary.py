@@ -14,6 +14,7 @@ import json
 from pathlib import Path
 
 from selfconf.config import load_params
+from selfconf.errors import run_main
 from selfconf.io import write_json
 from selfconf.report import figures_ch11 as F
 from selfconf.report.plotting import figure_path
@@ -53,4 +54,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

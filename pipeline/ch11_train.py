@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 
 from selfconf.config import load_params
+from selfconf.errors import run_main
 from selfconf.planning.scenarios import train_case_c
 
 
@@ -23,4 +24,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

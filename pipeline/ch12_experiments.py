@@ -21,6 +21,7 @@ from pathlib import Path
 
 from _ch12 import parse
 
+from selfconf.errors import run_main
 from selfconf.io import save_npz, write_json
 from selfconf.rl.training import WEIGHTS
 from selfconf.teleop.experiments import experiment_set, experiments_dir
@@ -43,4 +44,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

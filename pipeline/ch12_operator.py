@@ -15,6 +15,7 @@ import shutil
 import numpy as np
 from _ch12 import parse
 
+from selfconf.errors import run_main
 from selfconf.io import write_json
 from selfconf.teleop.bags import write_set
 from selfconf.teleop.operator import crosses_obstacle, generate_sets
@@ -38,4 +39,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

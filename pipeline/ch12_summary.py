@@ -12,6 +12,7 @@ from pathlib import Path
 
 from _ch12 import parse
 
+from selfconf.errors import run_main
 from selfconf.io import write_json
 from selfconf.report import figures_ch12 as F
 from selfconf.report.plotting import figure_path
@@ -31,4 +32,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from _ch12 import parse
 
+from selfconf.errors import run_main
 from selfconf.io import write_json
 from selfconf.rl.training import WEIGHTS
 from selfconf.teleop.bags import read_set
@@ -27,4 +28,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

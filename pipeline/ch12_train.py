@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from _ch12 import parse
 
+from selfconf.errors import run_main
 from selfconf.teleop.bags import read_set
 from selfconf.teleop.training import operator_dir, run_paths, train
 
@@ -22,4 +23,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

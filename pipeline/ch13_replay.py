@@ -14,6 +14,7 @@ import argparse
 from pathlib import Path
 
 from selfconf.config import load_params
+from selfconf.errors import run_main
 from selfconf.replay import bridge
 from selfconf.replay.server import ServerThread
 from selfconf.rl import vt6
@@ -35,4 +36,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

@@ -12,6 +12,7 @@ import argparse
 from pathlib import Path
 
 from selfconf.config import load_params
+from selfconf.errors import run_main
 from selfconf.io import write_json
 from selfconf.report import figures_ch13 as F
 from selfconf.report.plotting import figure_path
@@ -36,4 +37,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

@@ -24,6 +24,7 @@ import numpy as np
 
 from selfconf.config import load_params
 from selfconf.control.trajectories import cubic, quintic, tvp, tvp_timing, tvp_timing_from_samples
+from selfconf.errors import run_main
 from selfconf.io import save_figure, write_json
 from selfconf.report.plotting import REF_COLOR, figure_path, subplots
 
@@ -85,4 +86,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

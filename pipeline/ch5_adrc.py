@@ -12,6 +12,7 @@ from pathlib import Path
 
 from selfconf.config import load_params
 from selfconf.control.experiments import comau_table
+from selfconf.errors import run_main
 from selfconf.io import write_json
 
 
@@ -25,4 +26,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from selfconf.config import load_params
 from selfconf.control.experiments import comau_table
+from selfconf.errors import run_main
 from selfconf.io import save_npz, write_json
 from selfconf.report import figures_ch5 as F
 from selfconf.report.plotting import figure_path
@@ -53,4 +54,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

@@ -16,6 +16,7 @@ from tqdm import tqdm
 
 from selfconf.config import load_params
 from selfconf.control.experiments import profile_rows
+from selfconf.errors import run_main
 from selfconf.io import write_json
 from selfconf.report import figures_ch5 as F
 from selfconf.report.plotting import figure_path
@@ -40,4 +41,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

@@ -16,6 +16,7 @@ from tqdm import tqdm
 
 from selfconf.config import load_params
 from selfconf.control.experiments import sensitivity_rows, sensitivity_variants
+from selfconf.errors import run_main
 from selfconf.io import write_json
 
 
@@ -30,4 +31,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

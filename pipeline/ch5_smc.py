@@ -19,6 +19,7 @@ import numpy as np
 
 from selfconf.config import load_params
 from selfconf.control.smc_example import decay_rate, simulate_relay_smc
+from selfconf.errors import run_main
 from selfconf.io import save_figure, write_json
 from selfconf.report.plotting import MEAS_COLOR, REF_COLOR, figure_path, subplots
 
@@ -68,4 +69,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

@@ -14,6 +14,7 @@ from pathlib import Path
 from selfconf.config import load_params
 from selfconf.control.cases import vga_case
 from selfconf.control.experiments import run_case, sliding_band
+from selfconf.errors import run_main
 from selfconf.io import save_npz, write_json
 from selfconf.report import figures_ch5 as F
 from selfconf.report.plotting import figure_path
@@ -37,4 +38,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

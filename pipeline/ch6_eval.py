@@ -12,6 +12,7 @@ from __future__ import annotations
 from _run_args import parse_run
 from tqdm import tqdm
 
+from selfconf.errors import run_main
 from selfconf.io import save_npz, write_json
 from selfconf.rl.switching import load_policy, parse_cost, run_paths, greedy, validate, validation_set
 from selfconf.rl.training import WEIGHTS
@@ -29,4 +30,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

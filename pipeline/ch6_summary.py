@@ -14,6 +14,7 @@ import argparse
 from pathlib import Path
 
 from selfconf.config import load_params
+from selfconf.errors import run_main
 from selfconf.io import load_npz, write_json
 from selfconf.report import figures_ch6 as F
 from selfconf.report.plotting import figure_path
@@ -46,4 +47,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from _run_args import parse_run
 
+from selfconf.errors import run_main
 from selfconf.rl.switching import train
 
 
@@ -20,4 +21,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

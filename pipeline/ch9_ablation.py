@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 
 from selfconf.config import load_params
+from selfconf.errors import run_main
 from selfconf.rl.ablation import variant_population
 
 
@@ -27,4 +28,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 
 from selfconf.config import load_params
+from selfconf.errors import run_main
 from selfconf.report.ablation_ch9 import write_metrics
 
 
@@ -21,4 +22,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from _run_args import parse_run
 
+from selfconf.errors import run_main
 from selfconf.rl.evaluation import evaluate_run
 from selfconf.rl.training import RunPaths
 
@@ -21,4 +22,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

@@ -28,6 +28,7 @@ os.environ["MUJOCO_GL"] = "disable" if _NO_GL else "egl"
 
 from _run_args import parse_run  # noqa: E402
 
+from selfconf.errors import run_main
 from selfconf.report import figures_ch9 as F  # noqa: E402
 from selfconf.report.plotting import figure_path  # noqa: E402
 from selfconf.rl.training import WEIGHTS, RunPaths, load_agent  # noqa: E402
@@ -58,4 +59,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from _run_args import parse_run
 
+from selfconf.errors import run_main
 from selfconf.rl.population import train_ch9_member
 
 
@@ -24,4 +25,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 
 from selfconf.config import load_params
+from selfconf.errors import run_main
 from selfconf.report import thesis_tables
 
 
@@ -24,4 +25,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    run_main(main)

@@ -27,14 +27,31 @@ NonNegFloat = Annotated[float, Field(ge=0)]
 PosInt = Annotated[int, Field(gt=0)]
 
 
+#: Most time steps one simulation may take (a duration over a step): a guard against a typo in a
+#: duration or a step (``t_end: 1e9``, ``dt: 1e-12``) that would otherwise surface as an hour of
+#: simulation or an out-of-memory error instead of an error naming the key.
+MAX_STEPS = 10_000_000
+
+
 class ConfigError(ValueError):
     """A ``params.yaml`` that does not validate; the message names each bad key path."""
 
 
 class Strict(BaseModel):
-    """Base: unknown keys are errors, objects are immutable."""
+    """Base: unknown keys are errors, objects are immutable, and every number is finite (NaN and
+    +-inf are refused with the key named; no key of params.yaml takes an infinite value)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+def step_count(duration: float, dt: float, duration_key: str, dt_key: str) -> int:
+    """round(duration / dt), the steps of a simulation, or a ``ValueError`` naming both keys when it
+    exceeds :data:`MAX_STEPS`."""
+    n = duration / dt
+    if not n <= MAX_STEPS:
+        raise ValueError(f"{duration_key} / {dt_key} = {duration:g} / {dt:g} = {n:.3g} steps, "
+                         f"more than the {MAX_STEPS:,} one simulation may take")
+    return int(round(n))
 
 
 # --------------------------------------------------------------------------------------------
@@ -100,6 +117,7 @@ class SMCExampleCfg(Strict):
 
     @model_validator(mode="after")
     def _relay_dominates(self) -> "SMCExampleCfg":
+        step_count(self.t_end, self.dt, "t_end", "dt")
         if self.eta_amplitude >= self.K:
             raise ValueError(f"eta_amplitude={self.eta_amplitude} must be below the relay gain K={self.K} (5.6)")
         return self
@@ -246,6 +264,7 @@ class SimCfg(Strict):
 
     @model_validator(mode="after")
     def _steps(self) -> "SimCfg":
+        step_count(self.t_end, self.dt, "t_end", "dt")
         if self.t_end < 10 * self.dt:
             raise ValueError("t_end must span at least 10 time steps")
         return self
@@ -397,6 +416,7 @@ class EnvCfg(Strict):
 
     @model_validator(mode="after")
     def _substeps(self) -> "EnvCfg":
+        step_count(self.n_steps * self.control_dt, self.physics_dt, "n_steps * control_dt", "physics_dt")
         n = self.control_dt / self.physics_dt
         if abs(n - round(n)) > 1e-9:
             raise ValueError(f"control_dt={self.control_dt} is not a multiple of physics_dt={self.physics_dt}")
@@ -485,7 +505,7 @@ def ch9_variant(ch9: Ch9Cfg, overrides: dict, where: str = "overrides") -> Ch9Cf
     try:
         return Ch9Cfg.model_validate(merged)
     except ValidationError as exc:
-        raise ValueError(_format_errors(exc, where)) from None
+        raise ConfigError(_format_errors(exc, where)) from None
 
 
 class Ch9AblationCfg(Strict):
@@ -629,6 +649,7 @@ class SwitchingEpisodeCfg(Strict):
         lo, hi = self.t_m_range
         if not 0 < lo < hi < self.t_final:
             raise ValueError(f"t_m_range must satisfy 0 < lo < hi < t_final = {self.t_final} (got {self.t_m_range})")
+        step_count(self.t_final, self.decision_dt, "t_final", "decision_dt")
         n = self.t_final / self.decision_dt
         if abs(n - round(n)) > 1e-9:
             raise ValueError(f"t_final={self.t_final} is not a multiple of decision_dt={self.decision_dt}")
@@ -936,8 +957,18 @@ class ReplayCfg(Strict):
     #: A user's recording of the real robot (ROS 1 .bag or ROS 2 bag; JointState on ``real_topic``)
     #: compared with the virtual run instead of the emulator's side; empty: the emulator's.
     real_bag: str = ""
+    #: The recording's names of J1..J6, in that order (a driver's own scheme, e.g. ``[shoulder,
+    #: ...]``); empty: matched by name j1..j6, or by joint number (joint_1..joint_6, J1, axis_1).
+    real_joint_names: tuple[str, ...] = ()
     rate_hz: PosFloat = 100.0  #: grid of the cross-correlation
     max_lag_s: PosFloat = 3.0
+
+    @model_validator(mode="after")
+    def _six_names(self) -> "ReplayCfg":
+        names = self.real_joint_names
+        if names and (len(names) != 6 or len(set(names)) != 6 or not all(n.strip() for n in names)):
+            raise ValueError(f"real_joint_names must be empty or 6 distinct names, J1..J6 in order (got {list(names)})")
+        return self
 
 
 class Ch13Cfg(Strict):

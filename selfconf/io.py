@@ -17,6 +17,8 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from selfconf.artifacts import ArtifactError, reading
+
 #: Significant digits kept for floats in metrics files: enough to compare with the thesis, and
 #: stable against last-bit differences that would otherwise make ``dvc metrics diff`` noisy.
 FLOAT_DIGITS = 10
@@ -64,8 +66,8 @@ def read_json(path: str | Path) -> dict:
         raise FileNotFoundError(f"{path}: missing (run the stage that writes it: `dvc repro`)")
     try:
         return json.loads(path.read_text())
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{path}: corrupt JSON ({exc})") from exc
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise ArtifactError(path, f"corrupt JSON ({exc})") from exc
 
 
 def save_npz(path: str | Path, **arrays: np.ndarray) -> Path:
@@ -84,16 +86,18 @@ def save_npz(path: str | Path, **arrays: np.ndarray) -> Path:
     return path
 
 
-def load_npz(path: str | Path) -> dict[str, np.ndarray]:
-    """Load an ``.npz`` written by :func:`save_npz`, naming the file when it is unreadable."""
+def load_npz(path: str | Path, kind: str = "array archive (.npz)") -> dict[str, np.ndarray]:
+    """Load an ``.npz`` written by :func:`save_npz`; a damaged or foreign file raises
+    :class:`~selfconf.artifacts.ArtifactError` naming it (as a ``kind``)."""
     path = Path(path)
     if not path.exists():
         raise FileNotFoundError(f"{path}: missing (run the stage that writes it: `dvc repro`)")
-    try:
-        with np.load(path, allow_pickle=False) as f:
+    with reading(path, kind):
+        f = np.load(path, allow_pickle=False)
+        if not isinstance(f, np.lib.npyio.NpzFile):
+            raise ValueError("a single .npy array, not an .npz archive")
+        with f:  # every entry is read whole, so zip's CRC-32 of each is checked: a flipped byte is refused
             return {k: f[k] for k in f.files}
-    except (zipfile.BadZipFile, ValueError, OSError) as exc:
-        raise ValueError(f"{path}: corrupt array archive ({exc})") from exc
 
 
 def normalize_zip(path: str | Path, rewrite=None) -> Path:

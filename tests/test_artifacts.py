@@ -65,3 +65,75 @@ def test_reading_keeps_missing_files_and_wraps_the_rest(tmp_path):
     with pytest.raises(ArtifactError, match=r"x.pkl: not a readable replay buffer \(EOFError"):
         with reading(tmp_path / "x.pkl", "replay buffer"):
             pickle.loads(b"")
+
+
+# ---------------------------------------------------------------------------------------------
+# The same files through the library: NAF.load, NAF.load_replay_buffer, load_weights, load_npz
+@pytest.fixture(scope="module")
+def saved_naf(tmp_path_factory):
+    """A tiny trained NAF saved as model.zip, replay_buffer.pkl and weights.npz."""
+    from selfconf.rl import NAF
+    from selfconf.rl.training import save_weights
+
+    d = tmp_path_factory.mktemp("naf")
+    model = NAF("MlpPolicy", "Pendulum-v1", seed=0, learning_starts=20, batch_size=8, buffer_size=200,
+                policy_kwargs={"net_arch": [8]}, device="cpu")
+    model.learn(40)
+    model.save(d / "model.zip")
+    model.save_replay_buffer(d / "replay_buffer.pkl")
+    save_weights(model, d / "weights.npz")
+    return model, d
+
+
+def _flip(src, dst, where=0.5):
+    data = bytearray(src.read_bytes())
+    data[int(len(data) * where)] ^= 0xFF
+    dst.write_bytes(bytes(data))
+    return dst
+
+
+def test_library_loaders_name_every_damaged_file(tmp_path, saved_naf):
+    from selfconf.io import load_npz
+    from selfconf.rl import NAF
+    from selfconf.rl.training import load_weights
+
+    model, _ = saved_naf
+    loaders = {".zip": lambda p: NAF.load(p, device="cpu"), ".pkl": model.load_replay_buffer,
+               ".npz": lambda p: load_weights(model, p), ".json": None}
+    for name, path in _damaged(tmp_path):
+        load = loaders[path.suffix]
+        if load is None:
+            continue
+        with pytest.raises(ArtifactError) as exc:
+            load(path)
+        assert str(exc.value).startswith(str(path)) and "\n" not in str(exc.value), (name, exc.value)
+    with pytest.raises(ArtifactError, match=r"a\.npz: not a readable array archive"):
+        load_npz(_flip(saved_naf[1] / "weights.npz", tmp_path / "a.npz"))
+
+
+def test_flipped_bytes_of_a_model_or_weights_are_refused_by_crc(tmp_path, saved_naf):
+    """SB3's zip and our .npz keep a CRC-32 per entry, checked as each entry is read whole."""
+    from selfconf.rl import NAF
+    from selfconf.rl.training import load_weights
+
+    model, d = saved_naf
+    for where in (0.3, 0.6):
+        bad = _flip(d / "model.zip", tmp_path / f"model_{where}.zip", where)
+        with pytest.raises(ArtifactError, match=f"model_{where}.zip: not a readable NAF model"):
+            NAF.load(bad, device="cpu")
+        bad_w = _flip(d / "weights.npz", tmp_path / f"w_{where}.npz", where)
+        with pytest.raises(ArtifactError, match=f"w_{where}.npz: not a readable weights file"):
+            load_weights(model, bad_w)
+
+
+def test_good_artifacts_load_and_missing_ones_name_the_path(tmp_path, saved_naf):
+    from selfconf.rl import NAF
+
+    model, d = saved_naf
+    again = NAF.load(d / "model", device="cpu")  # SB3's convention: the suffix may be left out
+    obs = np.zeros((1, 3), np.float32)
+    np.testing.assert_array_equal(again.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
+    model.load_replay_buffer(d / "replay_buffer.pkl")
+    for call in (lambda: NAF.load(tmp_path / "absent.zip"), lambda: model.load_replay_buffer(tmp_path / "absent.pkl")):
+        with pytest.raises(FileNotFoundError, match=r"absent\.(zip|pkl): no such file"):
+            call()

@@ -175,3 +175,65 @@ def test_ch12_reference_rate_must_match_the_control_step(base):
     bad["ch12"]["env"]["n_steps"] = 100
     with pytest.raises(ConfigError, match="leaves no motion"):
         parse_params(bad)
+
+
+# ---------------------------------------------------------------------------------------------
+# Non-finite values and step counts (issue 17): every number is finite, a duration over a step
+# stays within MAX_STEPS, and each offending key is named, all together.
+NON_FINITE = {
+    "ch2.cubic.q_f_deg": float("nan"),
+    "ch5.smc.x0.0": float("nan"),
+    "ch5.vga.reference_rad": float("nan"),
+    "ch5.comau.examples.ex1.q_goal_deg.1": float("nan"),
+    "ch5.comau.robot.gamma.3": float("nan"),  # its g <= 0 check alone lets NaN through
+    "ch12.scene.table_centre.0": float("nan"),
+    "ch5.comau.sim.t_end": float("inf"),
+    "ch9.env.control_dt": float("inf"),  # was a bare OverflowError (int of inf)
+    "ch6.episode.t_final": float("inf"),
+    "ch9.naf.learning_rate": float("-inf"),
+}
+
+
+def test_non_finite_values_are_refused_all_together_by_key(base):
+    data = base
+    for path, value in NON_FINITE.items():
+        data = _set(data, path, value)
+    items = _items(_error(data))
+    for path in NON_FINITE:
+        assert path in items, (path, items)
+        assert "finite number" in items[path]
+
+
+def test_non_finite_values_in_yaml_spelling(tmp_path, base):
+    text = PARAMS.read_text().replace("control_dt: 0.05", "control_dt: .inf", 1)
+    assert text != PARAMS.read_text()
+    (tmp_path / "params.yaml").write_text(text)
+    with pytest.raises(ConfigError, match=r"ch\d+\.env\.control_dt: Input should be a finite number \(got inf\)"):
+        load_params(tmp_path / "params.yaml")
+
+
+@pytest.mark.parametrize("path, value, names", [
+    ("ch5.smc.t_end", 1e9, "ch5.smc: .*t_end / dt"),
+    ("ch5.comau.sim.t_end", 1e4, "ch5.comau.sim: .*t_end / dt"),
+    ("ch9.env.physics_dt", 1e-9, "ch9.env: .*n_steps \\* control_dt / physics_dt"),
+    ("ch6.episode.decision_dt", 1e-7, "ch6.episode: .*t_final / decision_dt"),
+])
+def test_step_counts_beyond_the_cap_name_their_keys(base, path, value, names):
+    msg = _error(_set(base, path, value))
+    assert re.search(names + r".*more than the 10,000,000", msg), msg
+
+
+def test_the_repository_params_parse_unchanged_by_the_finite_rule(base):
+    from selfconf.config import MAX_STEPS, step_count
+
+    p = parse_params(base)
+    assert step_count(p.ch5.smc.t_end, p.ch5.smc.dt, "t_end", "dt") == round(p.ch5.smc.t_end / p.ch5.smc.dt)
+    assert step_count(MAX_STEPS * 1.0, 1.0, "a", "b") == MAX_STEPS
+    with pytest.raises(ValueError, match="a / b"):
+        step_count(MAX_STEPS + 1.0, 1.0, "a", "b")
+
+
+@pytest.mark.parametrize("names", [["a", "b"], ["a", "b", "c", "d", "e", "a"], ["a", "b", "c", "d", "e", " "]])
+def test_real_joint_names_are_six_distinct_names(base, names):
+    items = _items(_error(_set(base, "ch13.replay.real_joint_names", names)))
+    assert "6 distinct names" in items["ch13.replay"], items

@@ -203,9 +203,16 @@ def test_bad_params_stop_before_any_output(tmp_path):
     params = smoke_params_dict()
     params["ch5"]["comau"]["control"]["dec"]["K_P"][1] = -1.0
     params["ch5"]["vga"]["control"]["switching"]["T_dw"] = 0.0
+    params["ch2"]["cubic"]["q_f_deg"] = float("nan")  # non-finite values (issue 17), as .nan/.inf in YAML
+    params["ch9"]["env"]["control_dt"] = float("inf")
     repo = _copy_repo(tmp_path, params)
+    assert ".inf" in (repo / "params.yaml").read_text()
     proc = _run([sys.executable, "-m", "dvc", "repro"], repo, check=False)
     assert proc.returncode != 0
     log = proc.stdout + proc.stderr
-    assert "ch5.comau.control.dec.K_P.1" in log or "ch5.vga.control.switching.T_dw" in log, log
+    # the first stage to run stops on the whole file, every bad key named in one message
+    for key in ("ch5.comau.control.dec.K_P.1", "ch5.vga.control.switching.T_dw", "ch2.cubic.q_f_deg",
+                "ch9.env.control_dt: Input should be a finite number"):
+        assert key in log, log
+    assert "OverflowError" not in log and "Traceback" not in log, log
     assert not (repo / "metrics").exists() or not any((repo / "metrics").iterdir())

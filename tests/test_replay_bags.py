@@ -152,7 +152,7 @@ def test_missing_and_corrupt_bags(tmp_path):
     good = write_run_bag(tmp_path / "good", STREAMS)
     (tmp_path / "trunc.mcap").write_bytes((good / "good.mcap").read_bytes()[:300])
     for name in ("bad.mcap", "bad.bag", "bad.txt", "dir", "trunc.mcap"):
-        with pytest.raises(ValueError, match=rf"bag .*{name}: (not a readable rosbag|corrupt messages)"):
+        with pytest.raises(ValueError, match=rf"{name}: (not a readable rosbag|corrupt messages)"):
             read_joint_states(tmp_path / name, "/virtual/joint_states")
 
 

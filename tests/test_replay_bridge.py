@@ -123,8 +123,16 @@ def test_wait_command_and_the_two_clocks():
         ServerThread(clock="sundial")
 
 
-def test_summary_takes_a_users_ros1_recording_of_the_real_robot(tmp_path):
-    """ch13.replay.real_bag: a real robot's JointState recording (ROS 1 here) replaces the emulator's."""
+#: a recording's names of J1..J6: the VT6 model's, a ROS driver's (matched by joint number, no
+#: params), and a scheme of one's own mapped by ``ch13.replay.real_joint_names``
+NAME_SCHEMES = {"model": (None, False), "driver": (["joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6"], False),
+                "own": (["base", "shoulder", "elbow", "wrist_roll", "wrist_pitch", "flange"], True)}
+
+
+@pytest.mark.parametrize("scheme", sorted(NAME_SCHEMES))
+def test_summary_takes_a_users_ros1_recording_of_the_real_robot(tmp_path, scheme):
+    """ch13.replay.real_bag: a real robot's JointState recording (ROS 1 here) replaces the emulator's,
+    whatever its joints are called (``real_joint_names`` maps a scheme without joint numbers)."""
     from rosbags.rosbag1 import Writer as Writer1
     from rosbags.typesys import Stores, get_typestore
 
@@ -137,6 +145,8 @@ def test_summary_takes_a_users_ros1_recording_of_the_real_robot(tmp_path):
     js = "sensor_msgs/msg/JointState"
     hdr, time_cls = ts.types["std_msgs/msg/Header"], ts.types["builtin_interfaces/msg/Time"]
     user = tmp_path / "robot.bag"
+    names, mapped = NAME_SCHEMES[scheme]
+    recorded_names = names or list(epson_vt6.JOINT_NAMES)
     lag = 6  # the user's robot: the emulator's motion 6 samples (0.3 s) later, on an absolute clock,
     order = [5, 4, 3, 2, 1, 0]  # its joints listed in another order
     shifted = [rec.real_q[0]] * lag + list(rec.real_q[:-lag])
@@ -145,11 +155,16 @@ def test_summary_takes_a_users_ros1_recording_of_the_real_robot(tmp_path):
         for k, (t, q) in enumerate(zip(rec.real_t, shifted)):
             ns = int(round(t * 1e9)) + 1_700_000_000 * 10**9
             msg = ts.types[js](header=hdr(seq=k, stamp=time_cls(sec=ns // 10**9, nanosec=ns % 10**9), frame_id="base"),
-                               name=[epson_vt6.JOINT_NAMES[i] for i in order],
+                               name=[recorded_names[i] for i in order],
                                position=np.asarray(q)[order], velocity=np.zeros(0), effort=np.zeros(0))
             w.write(conn, ns, ts.serialize_ros1(msg, js))
-    c13 = p.ch13.model_copy(update={"replay": p.ch13.replay.model_copy(update={"real_bag": str(user),
-                                                                                "real_topic": "/joint_states"})})
+    replay = {**p.ch13.replay.model_dump(), "real_bag": str(user), "real_topic": "/joint_states",
+              "real_joint_names": recorded_names if mapped else []}
+    c13 = p.ch13.model_copy(update={"replay": type(p.ch13.replay).model_validate(replay)})
+    if mapped:  # without the mapping, such names are refused, naming what the recording has
+        plain = p.ch13.model_copy(update={"replay": type(p.ch13.replay).model_validate({**replay, "real_joint_names": []})})
+        with pytest.raises(ValueError, match=r"missing from a message with names \['flange'"):
+            summary_ch13.load_sides(p.model_copy(update={"ch13": plain}))
     sides = summary_ch13.load_sides(p.model_copy(update={"ch13": c13}))
     np.testing.assert_allclose(sides["q_r"], np.array(shifted), atol=1e-12)  # reordered by name
     np.testing.assert_allclose(sides["t_r"], rec.real_t, atol=1e-6)  # its clock from its first message

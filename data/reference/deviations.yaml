@@ -180,7 +180,7 @@
 - id: D9.11
   topic: The bound on the action qdot* (Sec 9.2.2, Eq 9.5)
   thesis: "The action is the vector of joint-velocity references qdot*; no bound on it is given (a TensorFlow NAF feeds its tanh mu, in [-1, 1], to the simulator as it is)."
-  choice: "ch9.env.action_bound: 1.0 rad/s since the ablation (mu's [-1, 1] read as rad/s; the planner mode of Algorithm 3 keeps to it too); 'speed_limits' maps [-1, 1] to each joint's maximum speed (2.0-7.5 rad/s on the Comau), as before the ablation; a bound is never above a joint's speed. ch9_ablation compares the two. The same key bounds the UR5 (ch12.env) and the VT6 (which takes ch9.env), each capped by its own speeds."
+  choice: "ch9.env.action_bound: 1.0 rad/s since the ablation (mu's [-1, 1] read as rad/s; the planner mode of Algorithm 3 keeps to it too); 'speed_limits' maps [-1, 1] to each joint's maximum speed (2.0-7.5 rad/s on the Comau), as before the ablation; a bound is never above a joint's speed. ch9_ablation compares the two. The same key bounds the UR5 (ch12.env: 1.0 rad/s too, while the MPC of Chapter 12 keeps the UR5's own speed limits as its bounds) and the VT6 (which takes ch9.env), each capped by its own speeds."
   params: [ch9.env.action_bound, ch12.env.action_bound]
 - id: D9.12
   topic: Height of the obstacle's path (Secs 9.2.3, 9.3, 10.2)
@@ -200,8 +200,8 @@
 - id: D9.15
   topic: The learning rate over a training (Table 9.1)
   thesis: "Learning rate eta = 0.001 'for stochastic gradient descent'; whether it is constant is not said. The loss 'steers towards zero towards the end of the exploration phase'."
-  choice: "ch9.naf.learning_rate_final: eta falls linearly from 1e-3 at the first update to 1e-5 at the last (SB3 schedule of the remaining progress). With a constant 1e-3 the TD loss grows 50-250x once the exploration noise is below a few per cent and the policy collapses late (ch9_ablation: bound_height against bound_height_lrdecay); the decaying rate keeps the loss flat and the late policy avoiding. null restores a constant eta."
-  params: [ch9.naf.learning_rate_final]
+  choice: "ch9.naf.learning_rate_final: eta falls linearly from 1e-3 at the first update to 1e-5 at the last (SB3 schedule of the remaining progress). With a constant 1e-3 the TD loss grows 50-250x once the exploration noise is below a few per cent and the policy collapses late (ch9_ablation: bound_height against bound_height_lrdecay); the decaying rate keeps the loss flat and the late policy avoiding. null restores a constant eta. Chapter 12's UR5 agent takes the same decay (ch12.naf.learning_rate_final), Chapter 13's VT6 agent ch9.naf itself."
+  params: [ch9.naf.learning_rate_final, ch12.naf.learning_rate_final]
 - id: D10.1
   topic: Transfer learning setup (Sec 10.1)
   thesis: "Model transfer loads the learned Q parameters (Algorithm 2, line 1); experience transfer initialises the replay buffer with the previous training's quadruplets (line 3); one training per variant."

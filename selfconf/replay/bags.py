@@ -17,7 +17,8 @@ Reading (:func:`read_joint_states`, :func:`read_points`) goes through ``rosbags.
 and takes a ROS 2 bag (directory, or a bare .mcap / .db3 file) or a ROS 1 bag (a ``.bag`` file;
 its message definitions come from the bag). Messages are ordered by header stamp; times are
 returned in seconds, float64 (absolute epoch stamps keep about 0.2 us resolution). Every problem
-raises ``FileNotFoundError`` or ``ValueError`` naming the bag and what is wrong.
+raises ``FileNotFoundError`` or :class:`~selfconf.artifacts.ArtifactError` (a ``ValueError``) naming
+the bag and what is wrong.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ from rosbags.rosbag1 import ReaderError as Reader1Error
 from rosbags.rosbag2 import ReaderError as Reader2Error
 from rosbags.rosbag2 import StoragePlugin, Writer
 
+from selfconf.artifacts import ArtifactError
 from selfconf.teleop.bags import MSGTYPE as POINT_MSGTYPE
 from selfconf.teleop.bags import _points, _typestore
 
@@ -147,14 +149,14 @@ def _read(path, topic: str, msgtype: str, extract: Callable) -> tuple[np.ndarray
         reader = AnyReader([path], default_typestore=_typestore())
         reader.open()
     except _READ_ERRORS as err:
-        raise ValueError(f"bag {path}: not a readable rosbag ({type(err).__name__}: {err})") from err
+        raise ArtifactError(path, f"not a readable rosbag ({type(err).__name__}: {err})") from err
     try:
         conns = [c for c in reader.connections if c.topic == topic]
         if not conns:
-            raise ValueError(f"bag {path}: no topic {topic!r}; topics present: {sorted(reader.topics) or 'none'}")
+            raise ArtifactError(path, f"no topic {topic!r}; topics present: {sorted(reader.topics) or 'none'}")
         wrong = sorted({c.msgtype for c in conns} - {msgtype})
         if wrong:
-            raise ValueError(f"bag {path}: topic {topic!r} carries {', '.join(wrong)}, not {msgtype}")
+            raise ArtifactError(path, f"topic {topic!r} carries {', '.join(wrong)}, not {msgtype}")
         stamps, values = [], []
         try:
             for conn, _, raw in reader.messages(connections=conns):
@@ -162,11 +164,11 @@ def _read(path, topic: str, msgtype: str, extract: Callable) -> tuple[np.ndarray
                 stamps.append(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
                 values.append(extract(msg))
         except _READ_ERRORS as err:
-            raise ValueError(f"bag {path}: corrupt messages on {topic!r} ({type(err).__name__}: {err})") from err
+            raise ArtifactError(path, f"corrupt messages on {topic!r} ({type(err).__name__}: {err})") from err
     finally:
         reader.close()
     if not stamps:
-        raise ValueError(f"bag {path}: no messages on topic {topic!r}")
+        raise ArtifactError(path, f"no messages on topic {topic!r}")
     return np.asarray(stamps, dtype=np.int64), values
 
 
@@ -176,10 +178,10 @@ def _ordered(path, topic: str, stamps: np.ndarray, x: np.ndarray, what: str) -> 
     stamps, x = stamps[order], x[order]
     dup = np.flatnonzero(np.diff(stamps) == 0)
     if dup.size:
-        raise ValueError(f"bag {path}: topic {topic!r}: {dup.size} duplicate header stamp(s), first "
+        raise ArtifactError(path, f"topic {topic!r}: {dup.size} duplicate header stamp(s), first "
                          f"{int(stamps[dup[0]])} ns")
     if not np.isfinite(x).all():
-        raise ValueError(f"bag {path}: topic {topic!r}: {what} are not all finite")
+        raise ArtifactError(path, f"topic {topic!r}: {what} are not all finite")
     return stamps / 1e9, x
 
 
@@ -220,19 +222,19 @@ def read_joint_states(path, topic: str, joint_names: Sequence[str] | None = None
             cols = _columns(names, want)
             if cols is None:
                 missing = [j for j in want if j not in names]
-                raise ValueError(f"bag {path}: topic {topic!r}: joint(s) {missing} missing from a message "
+                raise ArtifactError(path, f"topic {topic!r}: joint(s) {missing} missing from a message "
                                  f"with names {list(names)} (matched by name, or by joint number when every "
                                  "name ends in a distinct one: joint_1, J1, axis_1)")
             if len(pos) != len(names):
-                raise ValueError(f"bag {path}: topic {topic!r}: {len(pos)} positions for {len(names)} names")
+                raise ArtifactError(path, f"topic {topic!r}: {len(pos)} positions for {len(names)} names")
             rows.append(pos[cols])
         q = np.array(rows).reshape(len(rows), len(want))
     else:
         if len({len(pos) for _, pos in msgs}) > 1:
-            raise ValueError(f"bag {path}: topic {topic!r}: varying number of joints "
+            raise ArtifactError(path, f"topic {topic!r}: varying number of joints "
                              f"{sorted({len(pos) for _, pos in msgs})}")
         if len({names for names, _ in msgs}) > 1:
-            raise ValueError(f"bag {path}: topic {topic!r}: joint names vary between messages; pass joint_names")
+            raise ArtifactError(path, f"topic {topic!r}: joint names vary between messages; pass joint_names")
         q = np.array([pos for _, pos in msgs]).reshape(len(msgs), -1)
     return _ordered(path, topic, t, q, "joint positions")
 

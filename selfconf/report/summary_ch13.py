@@ -57,7 +57,7 @@ def load_sides(p: Params) -> dict[str, np.ndarray]:
     _, target = bags.read_points(root / "virtual", VIRTUAL_TOPICS["target"])
     _, obstacle = bags.read_points(root / "virtual", VIRTUAL_TOPICS["obstacle"])
     real = Path(r.real_bag) if r.real_bag else root / "real"
-    t_r, q_r = bags.read_joint_states(real, r.real_topic, epson_vt6.JOINT_NAMES)
+    t_r, q_r = bags.read_joint_states(real, r.real_topic, r.real_joint_names or epson_vt6.JOINT_NAMES)
     t_v, t_r = t_v - t_v[0], t_r - t_r[0]  # each side's clock from its first message: the streaming's start
     p_v = np.array([epson_vt6.ee_position(q) for q in q_v])
     p_r = np.array([epson_vt6.ee_position(q) for q in q_r])

@@ -13,6 +13,7 @@ from __future__ import annotations
 import copy
 import math
 import random
+from pathlib import Path
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -25,6 +26,7 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 from torch.nn import functional as F
 
+from selfconf.artifacts import reading
 from selfconf.rl.noise import DecayingOUNoise
 from selfconf.rl.policies import MlpPolicy, NAFNetwork, NAFPolicy
 
@@ -477,6 +479,33 @@ class NAF(OffPolicyAlgorithm):
             reset_num_timesteps=reset_num_timesteps,
             progress_bar=progress_bar,
         )
+
+    @classmethod
+    def load(cls: type[SelfNAF], path, env: GymEnv | None = None, device: th.device | str = "auto",
+             custom_objects: dict[str, Any] | None = None, print_system_info: bool = False,
+             force_reset: bool = True, **kwargs) -> SelfNAF:
+        """SB3's ``load``; a missing, damaged or foreign file raises
+        :class:`~selfconf.artifacts.ArtifactError` (``FileNotFoundError`` when missing) naming it.
+        Every entry of the zip is read whole, so its CRC-32 is checked: a flipped byte is refused."""
+        if not isinstance(path, (str, Path)):  # an open file: SB3 reports on it
+            return super().load(path, env, device, custom_objects, print_system_info, force_reset, **kwargs)
+        path = Path(path)
+        if not path.exists() and not path.suffix and path.with_suffix(".zip").exists():
+            path = path.with_suffix(".zip")  # SB3's own convention: "model" for "model.zip"
+        with reading(path, "NAF model (SB3 zip)"):
+            return super().load(path, env, device, custom_objects, print_system_info, force_reset, **kwargs)
+
+    def load_replay_buffer(self, path, truncate_last_traj: bool = True) -> None:
+        """SB3's ``load_replay_buffer``; a missing, damaged or foreign file raises
+        :class:`~selfconf.artifacts.ArtifactError` (``FileNotFoundError`` when missing) naming it."""
+        if not isinstance(path, (str, Path)):
+            return super().load_replay_buffer(path, truncate_last_traj)
+        path = Path(path)
+        if not path.exists() and not path.suffix and path.with_suffix(".pkl").exists():
+            path = path.with_suffix(".pkl")
+        with reading(path, "replay buffer (SB3 pickle)"):
+            super().load_replay_buffer(path, truncate_last_traj)
+        return None
 
     def _excluded_save_params(self) -> list[str]:
         # the diagnostics accumulated since the last episode end stay in: a resume point falls

@@ -40,8 +40,9 @@ from stable_baselines3.common.logger import Logger
 from stable_baselines3.common.vec_env import DummyVecEnv
 from tqdm import tqdm
 
+from selfconf.artifacts import ArtifactError, reading
 from selfconf.config import Ch9Cfg, NAFCfg, TaskCfg
-from selfconf.io import normalize_zip, save_npz, write_json
+from selfconf.io import load_npz, normalize_zip, save_npz, write_json
 from selfconf.rl.naf import NAF
 from selfconf.rl.noise import DecayingOUNoise
 
@@ -193,11 +194,8 @@ def load_weights(model: NAF, path) -> NAF:
     path = Path(path)
     if not path.exists():
         raise FileNotFoundError(f"{path}: no such weights file (run the training stage first)")
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            state = {k: torch.as_tensor(z[k]) for k in z.files}
-    except Exception as exc:  # zipfile/ValueError on a truncated or foreign file
-        raise ValueError(f"{path}: not a readable weights file ({exc})") from exc
+    with reading(path, "weights file (.npz)"):  # a damaged archive, or arrays that are no tensors
+        state = {k: torch.as_tensor(v) for k, v in load_npz(path, "weights file (.npz)").items()}
     own = model.policy.state_dict()
     missing, extra = sorted(set(own) - set(state)), sorted(set(state) - set(own))
     bad = [k for k in own if k in state and tuple(state[k].shape) != tuple(own[k].shape)]
@@ -207,7 +205,7 @@ def load_weights(model: NAF, path) -> NAF:
             for label, keys in (("missing", missing), ("unexpected", extra),
                                 ("shape differs", [f"{k} {tuple(state[k].shape)} vs {tuple(own[k].shape)}" for k in bad]))
             if keys)
-        raise ValueError(f"{path}: weights do not fit this network ({detail})")
+        raise ArtifactError(path, f"weights do not fit this network ({detail})")
     model.policy.load_state_dict(state)
     return model
 

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 from stable_baselines3.common.buffers import ReplayBuffer
 
+from selfconf.artifacts import ArtifactError, reading
 from selfconf.rl.naf import NAF
 from selfconf.rl.training import load_weights
 
@@ -49,13 +50,11 @@ def read_buffer(path) -> ReplayBuffer:
     path = Path(path)
     if not path.exists():
         raise FileNotFoundError(f"{path}: no such replay buffer (train the source run first)")
-    try:
+    with reading(path, "replay buffer (SB3 pickle)"):
         with open(path, "rb") as fh:
             buf = pickle.load(fh)
-    except Exception as exc:  # truncated or foreign file
-        raise ValueError(f"{path}: not a readable replay buffer ({exc})") from exc
     if not isinstance(buf, ReplayBuffer):
-        raise ValueError(f"{path}: holds a {type(buf).__name__}, not a stable-baselines3 ReplayBuffer")
+        raise ArtifactError(path, f"holds a {type(buf).__name__}, not a stable-baselines3 ReplayBuffer")
     return buf
 
 

@@ -18,7 +18,7 @@ times slower (0.15 s against 0.016 s per 900 messages here).
 Reading (:func:`read_bag`) takes either storage, sorts the messages by header stamp and resamples
 them by linear interpolation onto a uniform 1/rate_hz grid from the first stamp (a tracker may
 publish at another rate or with jitter; ours). Every problem raises ``FileNotFoundError`` or
-``ValueError`` naming the bag and what is wrong.
+:class:`~selfconf.artifacts.ArtifactError` (a ``ValueError``) naming the bag and what is wrong.
 """
 
 from __future__ import annotations
@@ -32,6 +32,7 @@ import numpy as np
 from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
+from selfconf.artifacts import ArtifactError
 from selfconf.config import OperatorCfg
 
 MSGTYPE = "geometry_msgs/msg/PointStamped"
@@ -107,15 +108,15 @@ def _messages(path: Path, cfg: OperatorCfg) -> tuple[np.ndarray, np.ndarray, set
         reader = Reader(path)
         reader.open()
     except (ReaderError, FileNotFoundError, OSError, ValueError, KeyError, TypeError, IndexError, EOFError) as err:
-        raise ValueError(f"operator bag {path}: not a readable rosbag2 ({type(err).__name__}: {err})") from err
+        raise ArtifactError(path, f"not a readable rosbag2 ({type(err).__name__}: {err})") from err
     try:
         conns = [c for c in reader.connections if c.topic == cfg.topic]
         if not conns:
-            raise ValueError(f"operator bag {path}: no topic {cfg.topic!r}; topics present: "
+            raise ArtifactError(path, f"no topic {cfg.topic!r}; topics present: "
                              f"{sorted(reader.topics) or 'none'}")
         wrong = sorted({c.msgtype for c in conns} - {MSGTYPE})
         if wrong:
-            raise ValueError(f"operator bag {path}: topic {cfg.topic!r} carries {', '.join(wrong)}, not {MSGTYPE}")
+            raise ArtifactError(path, f"topic {cfg.topic!r} carries {', '.join(wrong)}, not {MSGTYPE}")
         stamps, xyz, frames = [], [], set()
         try:
             for _, _, raw in reader.messages(connections=conns):
@@ -124,7 +125,7 @@ def _messages(path: Path, cfg: OperatorCfg) -> tuple[np.ndarray, np.ndarray, set
                 xyz.append((msg.point.x, msg.point.y, msg.point.z))
                 frames.add(msg.header.frame_id)
         except (ReaderError, OSError, ValueError, KeyError, TypeError, IndexError, EOFError) as err:
-            raise ValueError(f"operator bag {path}: corrupt messages ({type(err).__name__}: {err})") from err
+            raise ArtifactError(path, f"corrupt messages ({type(err).__name__}: {err})") from err
     finally:
         reader.close()
     return np.asarray(stamps, dtype=np.int64), np.asarray(xyz, dtype=np.float64).reshape(-1, 3), frames
@@ -152,17 +153,17 @@ def read_bag(path, cfg: OperatorCfg) -> np.ndarray:
         raise FileNotFoundError(f"operator bag {path}: does not exist")
     stamps, points, frames = _messages(path, cfg)
     if len(stamps) < 2:
-        raise ValueError(f"operator bag {path}: {len(stamps)} message(s) on {cfg.topic!r}, need at least 2")
+        raise ArtifactError(path, f"{len(stamps)} message(s) on {cfg.topic!r}, need at least 2")
     if frames != {cfg.frame_id}:
-        raise ValueError(f"operator bag {path}: header.frame_id {sorted(frames)}, expected {cfg.frame_id!r}")
+        raise ArtifactError(path, f"header.frame_id {sorted(frames)}, expected {cfg.frame_id!r}")
     order = np.argsort(stamps, kind="stable")
     stamps, points = stamps[order], points[order]
     dup = np.flatnonzero(np.diff(stamps) <= 0)
     if dup.size:
-        raise ValueError(f"operator bag {path}: header stamps not strictly increasing: {dup.size} repeated "
+        raise ArtifactError(path, f"header stamps not strictly increasing: {dup.size} repeated "
                          f"stamp(s), first {int(stamps[dup[0]])} ns")
     if not np.isfinite(points).all():
-        raise ValueError(f"operator bag {path}: points are not all finite")
+        raise ArtifactError(path, f"points are not all finite")
     return resample(stamps, points, cfg.rate_hz)
 
 
