@@ -35,6 +35,11 @@ def _damaged(tmp_path):
         zf.writestr("data", '{"policy_class": 1}')
         zf.writestr("policy.pth", b"not a torch file")
     out.append(("a zip with a garbage policy", garbage))
+    not_json = tmp_path / "data_not_json.zip"
+    with zipfile.ZipFile(not_json, "w") as zf:
+        zf.writestr("data", "this is { not JSON")
+        zf.writestr("policy.pth", b"\0" * 64)
+    out.append(("a model whose data entry is not JSON", not_json))
     for name, data in (("truncated.pkl", pickle.dumps(list(range(1000)))[:50]), ("invalid_key.pkl", b"\xff\xfe garbage"),
                        ("empty.pkl", b""), ("a_dict.pkl", pickle.dumps({"not": "a buffer"}))):
         (tmp_path / name).write_bytes(data)
