@@ -10,6 +10,11 @@ stages:
       - selfconf/config.py
       - selfconf/io.py
       - selfconf/report/plotting.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/control/__init__.py
+      - selfconf/errors.py
+      - selfconf/report/__init__.py
     params:
       - ch2
     metrics:
@@ -31,6 +36,11 @@ stages:
       - selfconf/config.py
       - selfconf/io.py
       - selfconf/report/plotting.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/control/__init__.py
+      - selfconf/errors.py
+      - selfconf/report/__init__.py
     params:
       - ch5.smc
     metrics:
@@ -50,6 +60,10 @@ stages:
       - selfconf/io.py
       - selfconf/report/figures_ch5.py
       - selfconf/report/plotting.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/errors.py
+      - selfconf/report/__init__.py
     params:
       - ch5.vga
     outs:
@@ -74,6 +88,10 @@ stages:
       - selfconf/io.py
       - selfconf/report/figures_ch5.py
       - selfconf/report/plotting.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/errors.py
+      - selfconf/report/__init__.py
     params:
       - ch5.comau.robot
       - ch5.comau.control
@@ -111,6 +129,10 @@ stages:
       - selfconf/io.py
       - selfconf/report/figures_ch5.py
       - selfconf/report/plotting.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/errors.py
+      - selfconf/report/__init__.py
     params:
       - ch5.comau.robot
       - ch5.comau.control
@@ -133,6 +155,9 @@ stages:
       - selfconf/robots
       - selfconf/config.py
       - selfconf/io.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/errors.py
     params:
       - ch5.comau.robot
       - ch5.comau.control
@@ -151,6 +176,9 @@ stages:
       - selfconf/robots
       - selfconf/config.py
       - selfconf/io.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/errors.py
     params:
       - ch5.comau
     metrics:
@@ -177,6 +205,20 @@ stages:
       - selfconf/control/cases.py
       - selfconf/control/trajectories.py
       - selfconf/robots/planar.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/control/__init__.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/rl/__init__.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
     params:
       - ch5.comau.robot
       - ch5.comau.control
@@ -211,6 +253,20 @@ stages:
       - selfconf/control/cases.py
       - selfconf/control/trajectories.py
       - selfconf/robots/planar.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/control/__init__.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/rl/__init__.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
     params:
       - ch5.comau.robot
       - ch5.comau.control
@@ -248,6 +304,19 @@ stages:
       - selfconf/robots/planar.py
       - selfconf/config.py
       - selfconf/io.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/control/__init__.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/errors.py
+      - selfconf/report/__init__.py
+      - selfconf/rl/__init__.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
     params:
       - ch5.comau
       - ch6
@@ -274,6 +343,12 @@ stages:
       - selfconf/report/figures_ch9.py
       - selfconf/report/plotting.py
       - selfconf/config.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/envs/__init__.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/report/__init__.py
     params:
       - ch9.reward
       - ch9.scene.obstacle_radius
@@ -308,6 +383,12 @@ stages:
       - selfconf/robots/comau_smart3.py
       - selfconf/config.py
       - selfconf/io.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/envs/__init__.py
+      - selfconf/errors.py
+      - selfconf/rl/__init__.py
+      - selfconf/robots/__init__.py
     params:
       - ch9.seeds
       - ch9.episodes
@@ -340,6 +421,17 @@ stages:
       - selfconf/envs/collision_avoidance.py
       - selfconf/envs/gym_adapter.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/seeding.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/noise.py
+      - selfconf/robots/__init__.py
     params:
       - ch9.episodes
       - ch9.reward
@@ -367,6 +459,23 @@ stages:
       - selfconf/report/plotting.py
       - selfconf/config.py
       - selfconf/io.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/errors.py
+      - selfconf/report/__init__.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/training.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
     params:
       - ch9
     metrics:
@@ -411,6 +520,12 @@ stages:
       - selfconf/robots/comau_smart3.py
       - selfconf/config.py
       - selfconf/io.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/envs/__init__.py
+      - selfconf/errors.py
+      - selfconf/rl/__init__.py
+      - selfconf/robots/__init__.py
     params:
       - ch9.episodes
       - ch9.reward
@@ -440,6 +555,35 @@ stages:
       - selfconf/rl/ablation.py
       - selfconf/config.py
       - selfconf/io.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/errors.py
+      - selfconf/report/__init__.py
+      - selfconf/report/claims.py
+      - selfconf/report/freshness.py
+      - selfconf/report/thesis_tables.py
+      - selfconf/report/verdicts_ch10.py
+      - selfconf/report/verdicts_ch11.py
+      - selfconf/report/verdicts_ch12.py
+      - selfconf/report/verdicts_ch13.py
+      - selfconf/report/verdicts_ch2.py
+      - selfconf/report/verdicts_ch5.py
+      - selfconf/report/verdicts_ch6.py
+      - selfconf/report/verdicts_ch9.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/evaluation.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/training.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
     params:
       - ch9_ablation
       - ch9.episodes
@@ -464,6 +608,21 @@ stages:
       - selfconf/envs/gym_adapter.py
       - selfconf/robots/comau_smart3.py
       - selfconf/report/figures_ch9.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/seeding.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/report/__init__.py
+      - selfconf/report/plotting.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/policies.py
+      - selfconf/robots/__init__.py
     params:
       - ch9.eval.seed_offset
     outs:
@@ -491,6 +650,15 @@ stages:
       - selfconf/envs/collision_avoidance.py
       - selfconf/envs/gym_adapter.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/rl/__init__.py
+      - selfconf/robots/__init__.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -526,6 +694,15 @@ stages:
       - selfconf/envs/collision_avoidance.py
       - selfconf/envs/gym_adapter.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/rl/__init__.py
+      - selfconf/robots/__init__.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -560,6 +737,15 @@ stages:
       - selfconf/envs/collision_avoidance.py
       - selfconf/envs/gym_adapter.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/rl/__init__.py
+      - selfconf/robots/__init__.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -588,6 +774,24 @@ stages:
       - selfconf/report/plotting.py
       - selfconf/config.py
       - selfconf/io.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/errors.py
+      - selfconf/report/__init__.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/training.py
+      - selfconf/rl/transfer.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
     params:
       - ch9.seeds
       - ch10
@@ -625,6 +829,17 @@ stages:
       - selfconf/envs/collision_avoidance.py
       - selfconf/envs/gym_adapter.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/planning/__init__.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/evaluation.py
+      - selfconf/robots/__init__.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -666,6 +881,18 @@ stages:
       - ${data_dir}/ch10/train/case6_from_case2_experience_s${ch11.policy_seed}/weights.npz
       - ${data_dir}/ch10/train/case7_from_case2_experience_s${ch11.policy_seed}/weights.npz
       - ${data_dir}/ch11/train/case_c_s${ch11.policy_seed}/weights.npz
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/planning/__init__.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/evaluation.py
+      - selfconf/rl/noise.py
+      - selfconf/robots/__init__.py
     params:
       - ch9.scene
       - ch9.env
@@ -698,6 +925,17 @@ stages:
       - selfconf/rl/policies.py
       - selfconf/rl/training.py
       - ${data_dir}/ch11/train/case_c_s${ch11.policy_seed}/weights.npz
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/evaluation.py
+      - selfconf/rl/noise.py
+      - selfconf/robots/__init__.py
     params:
       - ch9.scene
       - ch9.env
@@ -719,6 +957,34 @@ stages:
       - benchmarks/results/ch11_time.json
       - ${data_dir}/ch11/eval
       - ${data_dir}/ch11/cases
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/envs/multi_obstacle.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/weld.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/planning/__init__.py
+      - selfconf/planning/hybrid.py
+      - selfconf/planning/kinematics.py
+      - selfconf/planning/protocol.py
+      - selfconf/planning/sbl.py
+      - selfconf/planning/scenarios.py
+      - selfconf/report/__init__.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/evaluation.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/training.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
     params:
       - ch9.scene
       - ch9.env.control_dt
@@ -751,6 +1017,29 @@ stages:
       - pipeline/_ch12.py
       - selfconf/teleop/operator.py
       - selfconf/teleop/bags.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/teleoperation.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/training.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
+      - selfconf/robots/ur5.py
+      - selfconf/teleop/__init__.py
+      - selfconf/teleop/rewards.py
+      - selfconf/teleop/training.py
     params:
       - ch12.operator
       - ch12.scene
@@ -786,6 +1075,16 @@ stages:
       - selfconf/envs/collision_avoidance.py
       - selfconf/envs/gym_adapter.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/rl/__init__.py
+      - selfconf/robots/__init__.py
+      - selfconf/teleop/__init__.py
     params:
       - ch12.episodes
       - ch12.resume_every
@@ -815,6 +1114,24 @@ stages:
       - selfconf/robots/ur5.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/training.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
+      - selfconf/teleop/__init__.py
+      - selfconf/teleop/operator.py
     params:
       - ch12.reward
       - ch12.env
@@ -841,6 +1158,25 @@ stages:
       - selfconf/robots/ur5.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/mpc/__init__.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/training.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
+      - selfconf/teleop/__init__.py
+      - selfconf/teleop/operator.py
     params:
       - ch12.reward
       - ch12.env
@@ -866,6 +1202,34 @@ stages:
       - selfconf/report/stats.py
       - selfconf/report/plotting.py
       - selfconf/io.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/teleoperation.py
+      - selfconf/errors.py
+      - selfconf/mpc/__init__.py
+      - selfconf/mpc/teleop_mpc.py
+      - selfconf/report/__init__.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/training.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
+      - selfconf/robots/ur5.py
+      - selfconf/teleop/__init__.py
+      - selfconf/teleop/bags.py
+      - selfconf/teleop/experiments.py
+      - selfconf/teleop/operator.py
+      - selfconf/teleop/rewards.py
+      - selfconf/teleop/training.py
     params:
       - ch12.seeds
       - ch12.eval
@@ -903,6 +1267,16 @@ stages:
       - selfconf/envs/collision_avoidance.py
       - selfconf/envs/gym_adapter.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/evaluation.py
+      - selfconf/robots/__init__.py
     params:
       - ch9.reward
       - ch9.env
@@ -936,6 +1310,22 @@ stages:
       - selfconf/rl/policies.py
       - selfconf/rl/training.py
       - ${data_dir}/ch13/train/vt6_s${ch13.seed}/weights.npz
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/seeding.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/planning/__init__.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/evaluation.py
+      - selfconf/rl/noise.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
+      - selfconf/teleop/__init__.py
+      - selfconf/teleop/bags.py
     params:
       - ch9.env
       - ch9.reward
@@ -959,6 +1349,43 @@ stages:
       - selfconf/robots/epson_vt6.py
       - ${data_dir}/ch13/train/vt6_s${ch13.seed}/episodes.json
       - ${data_dir}/ch13/replay
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/vt6.py
+      - selfconf/envs/weld.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/planning/__init__.py
+      - selfconf/planning/hybrid.py
+      - selfconf/planning/kinematics.py
+      - selfconf/planning/sbl.py
+      - selfconf/replay/__init__.py
+      - selfconf/replay/bridge.py
+      - selfconf/replay/client.py
+      - selfconf/replay/motion.py
+      - selfconf/replay/spel.py
+      - selfconf/report/__init__.py
+      - selfconf/report/figures_ch10.py
+      - selfconf/report/figures_ch12.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/evaluation.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/training.py
+      - selfconf/rl/vt6.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
+      - selfconf/robots/ur5.py
+      - selfconf/teleop/__init__.py
+      - selfconf/teleop/bags.py
     params:
       - ch9.env
       - ch13
@@ -1002,6 +1429,25 @@ stages:
       - benchmarks/results/transfer_time.json
       - benchmarks/results/mpc_time.json
       - benchmarks/results/ch11_time.json
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/ablation.py
+      - selfconf/rl/evaluation.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/training.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
     params:
       - report
       - metrics_dir
