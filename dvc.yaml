@@ -584,6 +584,7 @@ stages:
       - selfconf/rl/training.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/report/markdown.py
     params:
       - ch9_ablation
       - ch9.episodes

@@ -27,6 +27,7 @@ from selfconf.config import Params
 from selfconf.io import read_json, save_figure
 from selfconf.report.stats import summarise
 from selfconf.rl.training import EPISODES
+from selfconf.report.markdown import table
 
 #: The diagnostics shown in the table (keys of the episode rows) and their labels.
 DIAGNOSTICS = {"v_mean": "V", "mu_saturated": "mu at bound", "l_diag_at_max": "L diag at clamp",
@@ -204,7 +205,6 @@ def overrides_text(over: dict) -> str:
 def ablation_section(m: dict, thesis: dict, ch9_metrics: dict | None = None) -> list[str]:
     """The thesis_tables.md section: one row per variant and case, then the choice and its reason;
     ``ch9_metrics`` (``metrics/ch9.json``) tells whether the committed chapters used the choice."""
-    from selfconf.report.thesis_tables import table
 
     out = ["## Chapter 9 ablation: why the agent collides", "",
            f"Each variant is `ch9` of params.yaml with the keys shown replaced, trained on "

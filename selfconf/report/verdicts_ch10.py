@@ -12,6 +12,7 @@ import json
 from pathlib import Path
 
 from selfconf.report.claims import ClaimResult, Metrics, MissingMetrics, checks_result, claim, fmt
+from selfconf.report.markdown import compare, table
 
 #: Where the training-time benchmark writes its results (outside DVC: timings are never hashed).
 TIME_RESULTS = Path("benchmarks/results/transfer_time.json")
@@ -105,7 +106,6 @@ def c10_2(metrics: Metrics, spec: dict) -> ClaimResult:
 
 def table_10_2(thesis: dict, ch10: dict) -> list[str]:
     """Table 10.2: R per new case and mode (window means, mean [95% CI] over seeds) and Delta R%."""
-    from selfconf.report.thesis_tables import compare, table
 
     t2 = ch10["table_10_2"]
     rows = []
@@ -131,7 +131,6 @@ def table_10_2(thesis: dict, ch10: dict) -> list[str]:
 
 def table_10_1(thesis: dict, ch10: dict) -> list[str]:
     """Table 10.1: R and RMS(d_t) (window means, mean [95% CI] over seeds), Delta% (10.1)-(10.2)."""
-    from selfconf.report.thesis_tables import compare, table
 
     t = ch10["table_10_1"]
     rows = []

@@ -17,6 +17,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from selfconf.report.claims import ClaimResult, Metrics, MissingMetrics, checks_result, claim, fmt
+from selfconf.report.markdown import compare, table
 
 TIME_RESULTS = Path("benchmarks/results/ch11_time.json")
 COMPARABLE = 1.5
@@ -129,7 +130,6 @@ def c11_plan(metrics: Metrics, spec: dict) -> ClaimResult:
 
 def ch11_table(ch11: dict, claims: dict) -> list[str]:
     """Per case and strategy: i_f and i_t, thesis / ours, and the hybrid's share of DRL steps."""
-    from selfconf.report.thesis_tables import compare, table
 
     rows = []
     for name, sc in ch11["scenarios"].items():

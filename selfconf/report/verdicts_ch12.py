@@ -14,6 +14,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from selfconf.report.claims import ClaimResult, Metrics, MissingMetrics, checks_result, claim, fmt, rel_diff
+from selfconf.report.markdown import compare, table
 
 TIME_RESULTS = Path("benchmarks/results/mpc_time.json")
 #: C12.train and C12.test: "about" a thesis value read as within this relative difference of it (ours).
@@ -114,14 +115,12 @@ def c12_time(metrics: Metrics, spec: dict) -> ClaimResult:
 
 
 def _cell(thesis: float, got: dict) -> str:
-    from selfconf.report.thesis_tables import compare
 
     return compare(thesis, got["mean"])
 
 
 def table_12_2(thesis: dict, ch12: dict) -> list[str]:
     """Table 12.2: mean and std of R_n and R̂_n over the 25 experiments, per controller."""
-    from selfconf.report.thesis_tables import compare, table
 
     s = ch12["table_12_2"]
     rows = []
@@ -137,7 +136,6 @@ def table_12_2(thesis: dict, ch12: dict) -> list[str]:
 
 def table_12_3(thesis: dict, ch12: dict) -> list[str]:
     """Table 12.3: mean R_n and R̂_n per set and controller."""
-    from selfconf.report.thesis_tables import table
 
     rows = []
     for name, label in (("set1", "Set 1"), ("set2", "Set 2")):

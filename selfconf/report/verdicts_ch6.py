@@ -12,6 +12,7 @@ over always-decentralized, cost excluded).
 from __future__ import annotations
 
 from selfconf.report.claims import ClaimResult, Metrics, checks_result, claim, fmt
+from selfconf.report.markdown import table
 
 #: C6.cost: "tends to always-centralized" when at least this fraction of decisions is centralized.
 ALWAYS = 0.9
@@ -93,7 +94,6 @@ def c6_learn(metrics: Metrics, spec: dict) -> ClaimResult:
 def ch6_table(ch6: dict) -> list[str]:
     """Chapter 6 has no table; Figs 6.4-6.5 as numbers: per cost, the validation policy (fraction
     centralized, switches, reward) beside the fixed structures, and the training reward's ends."""
-    from selfconf.report.thesis_tables import table
 
     def ci(s: dict, f=fmt) -> str:
         return f"{f(s['mean'])} [{f(s['ci95'][0])}, {f(s['ci95'][1])}]"

@@ -15,6 +15,7 @@ import json
 from pathlib import Path
 
 from selfconf.report.claims import ClaimResult, Metrics, MissingMetrics, checks_result, claim, fmt, pct, rel_diff
+from selfconf.report.markdown import compare, table
 
 CASES = ("case1", "case2", "case3", "case4")
 #: C9.learn: the loss "steers towards zero" when its last-episodes mean is below this fraction of
@@ -169,7 +170,6 @@ _T91 = {  # thesis_values key -> where the value used lives in ch9.json's hyperp
 
 def table_9_1(thesis: dict, ch9: dict) -> list[str]:
     """Table 9.1: the thesis' hyperparameter beside the one the run used."""
-    from selfconf.report.thesis_tables import table
 
     hp = ch9["hyperparameters"]
     rows = [[k, thesis[k], hp[sec][key], "same" if float(thesis[k]) == float(hp[sec][key]) else "differs"]
@@ -182,7 +182,6 @@ def table_9_1(thesis: dict, ch9: dict) -> list[str]:
 
 def table_9_2(thesis: dict, ch9: dict) -> list[str]:
     """Table 9.2: R (mean after episode 300) and RMS(d_t) (30 tests), mean [95% CI] over seeds."""
-    from selfconf.report.thesis_tables import compare, table
 
     rows = []
     for case in CASES:
