@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from selfconf.artifacts import reading
+from selfconf.artifacts import read_replay_buffer, reading
 
 
 def _stats(x) -> str:
@@ -53,12 +53,7 @@ def inspect_model(path: Path) -> list[str]:
 
 
 def inspect_buffer(path: Path) -> list[str]:
-    from stable_baselines3.common.buffers import ReplayBuffer
-    from stable_baselines3.common.save_util import load_from_pkl
-
-    buf = load_from_pkl(path)
-    if not isinstance(buf, ReplayBuffer):
-        raise ValueError(f"{path}: not an SB3 replay buffer (got {type(buf).__name__})")
+    buf = read_replay_buffer(path)
     n = buf.buffer_size if buf.full else buf.pos
     r = buf.rewards[:n].ravel()
     return [

@@ -142,3 +142,40 @@ def test_good_artifacts_load_and_missing_ones_name_the_path(tmp_path, saved_naf)
     for call in (lambda: NAF.load(tmp_path / "absent.zip"), lambda: model.load_replay_buffer(tmp_path / "absent.pkl")):
         with pytest.raises(FileNotFoundError, match=r"absent\.(zip|pkl): no such file"):
             call()
+
+
+def test_a_recorded_buffer_with_changed_bytes_is_refused_against_dvc_lock(tmp_path, saved_naf):
+    """A pickle has no checksum: a buffer that DVC recorded (a folder output here, so the md5 comes
+    from DVC's .dir manifest) and whose bytes then change is refused by every reader, naming it."""
+    import shutil
+
+    from selfconf.artifacts import read_replay_buffer, recorded_md5
+    from selfconf.rl.transfer import read_buffer
+
+    model, d = saved_naf
+    proj = tmp_path / "proj"
+    proj.mkdir()
+    shutil.copy(d / "replay_buffer.pkl", proj / "source.pkl")
+    dvc = [sys.executable, "-m", "dvc"]
+    for args in (["init", "--no-scm", "-q"],
+                 ["stage", "add", "-q", "-n", "buf", "-d", "source.pkl", "-o", "models",
+                  "mkdir -p models && cp source.pkl models/replay_buffer.pkl"],
+                 ["repro", "-q"]):
+        subprocess.run(dvc + args, cwd=proj, check=True, capture_output=True)
+    buf = proj / "models" / "replay_buffer.pkl"
+    assert recorded_md5(buf) is not None and recorded_md5(proj / "source.pkl") is None
+    read_replay_buffer(buf)  # as recorded: loads
+    model.load_replay_buffer(buf)
+    data = bytearray(buf.read_bytes())
+    mid = len(data) // 2
+    data[mid] ^= 0x01  # one bit inside the pickled arrays: pickle itself would load it
+    buf.chmod(0o644)
+    buf.write_bytes(bytes(data))
+    for load in (read_replay_buffer, read_buffer, model.load_replay_buffer):
+        with pytest.raises(ArtifactError, match=r"replay_buffer.pkl: .*differs from the md5 that dvc.lock records"):
+            load(buf)
+    proc = _inspect(buf)
+    assert proc.returncode == 2 and "differs from the md5" in proc.stderr and "Traceback" not in proc.stderr
+    # the same bytes outside any DVC project load (nothing recorded to compare with)
+    (tmp_path / "loose.pkl").write_bytes(bytes(data))
+    read_replay_buffer(tmp_path / "loose.pkl")

@@ -26,7 +26,7 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 from torch.nn import functional as F
 
-from selfconf.artifacts import reading
+from selfconf.artifacts import reading, verify_recorded
 from selfconf.rl.noise import DecayingOUNoise
 from selfconf.rl.policies import MlpPolicy, NAFNetwork, NAFPolicy
 
@@ -497,13 +497,15 @@ class NAF(OffPolicyAlgorithm):
 
     def load_replay_buffer(self, path, truncate_last_traj: bool = True) -> None:
         """SB3's ``load_replay_buffer``; a missing, damaged or foreign file raises
-        :class:`~selfconf.artifacts.ArtifactError` (``FileNotFoundError`` when missing) naming it."""
+        :class:`~selfconf.artifacts.ArtifactError` (``FileNotFoundError`` when missing) naming it,
+        and so does a recorded DVC output whose bytes differ from ``dvc.lock``'s md5."""
         if not isinstance(path, (str, Path)):
             return super().load_replay_buffer(path, truncate_last_traj)
         path = Path(path)
         if not path.exists() and not path.suffix and path.with_suffix(".pkl").exists():
             path = path.with_suffix(".pkl")
         with reading(path, "replay buffer (SB3 pickle)"):
+            verify_recorded(path, "replay buffer (SB3 pickle)")  # a pickle has no checksum: DVC's record
             super().load_replay_buffer(path, truncate_last_traj)
         return None
 

@@ -17,13 +17,12 @@ run again after a transfer: the caller chooses it deliberately (:func:`make_tran
 
 from __future__ import annotations
 
-import pickle
 from pathlib import Path
 
 import numpy as np
 from stable_baselines3.common.buffers import ReplayBuffer
 
-from selfconf.artifacts import ArtifactError, reading
+from selfconf.artifacts import read_replay_buffer
 from selfconf.rl.naf import NAF
 from selfconf.rl.training import load_weights
 
@@ -46,16 +45,12 @@ def uses_experience(mode: str) -> bool:
 
 
 def read_buffer(path) -> ReplayBuffer:
-    """A source run's ``replay_buffer.pkl``, checked to be an SB3 replay buffer."""
+    """A source run's ``replay_buffer.pkl`` (:func:`selfconf.artifacts.read_replay_buffer`: an SB3
+    replay buffer, checked against DVC's record)."""
     path = Path(path)
     if not path.exists():
         raise FileNotFoundError(f"{path}: no such replay buffer (train the source run first)")
-    with reading(path, "replay buffer (SB3 pickle)"):
-        with open(path, "rb") as fh:
-            buf = pickle.load(fh)
-    if not isinstance(buf, ReplayBuffer):
-        raise ArtifactError(path, f"holds a {type(buf).__name__}, not a stable-baselines3 ReplayBuffer")
-    return buf
+    return read_replay_buffer(path)
 
 
 def _shape(space) -> tuple[int, ...]:
