@@ -27,15 +27,17 @@ $(STAMP): requirements.lock pyproject.toml
 # pipeline/repro.py: the plan and its cost, then dvc repro with the matrices in parallel processes.
 # repro: what is out of date (a fresh clone with the shipped results: nothing); verify: re-derive
 # everything downstream of training from the shipped policies and compare bytes; rebuild: all.
+# TARGETS (optional): stages or patterns, with what they need (make repro TARGETS="ch12_summary ch6_*").
 JOBS ?= $(shell nproc)
+TARGETS ?=
 repro: $(STAMP)
-	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python pipeline/repro.py --jobs $(JOBS)
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python pipeline/repro.py --jobs $(JOBS) $(TARGETS)
 
 verify: $(STAMP)
-	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python pipeline/repro.py --mode verify --jobs $(JOBS)
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python pipeline/repro.py --mode verify --jobs $(JOBS) $(TARGETS)
 
 rebuild: $(STAMP)
-	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python pipeline/repro.py --mode rebuild --jobs $(JOBS)
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python pipeline/repro.py --mode rebuild --jobs $(JOBS) $(TARGETS)
 
 test: $(STAMP)
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python -m pytest -q

@@ -24,7 +24,11 @@ shipped results (``benchmarks/results/stage_seconds.json``). Every stage's own o
 named; members already recorded are kept. After ``repro``/``rebuild`` the DVC cache is pushed to
 the default remote when one is configured (``.dvc/config``).
 
-    python pipeline/repro.py [--mode repro|verify|rebuild] [--jobs N] [--dry] [--no-push]
+Targets (stage names, matrix members or shell patterns: ``ch12_summary``, ``ch6_*``,
+``ch9_train@case1-0``) restrict any mode to those stages and what they depend on, as ``dvc repro
+<target>`` would (``make repro TARGETS="ch12_summary ch6_summary"``).
+
+    python pipeline/repro.py [--mode repro|verify|rebuild] [--jobs N] [--dry] [--no-push] [TARGET ...]
 """
 
 from __future__ import annotations
@@ -94,10 +98,29 @@ def _record_time(address: str, seconds: float) -> None:
     LOCAL_TIMES.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
 
 
-def plan(mode: str) -> tuple[list[Step], list[str], dict[str, str]]:
-    """The steps ``mode`` runs, in order; for ``verify`` also the training stages that differ from
-    dvc.lock (then nothing can be verified) and the stages left out because an input is not
-    shipped (stage -> the input, or the upstream stage left out)."""
+def select(targets: list[str], stages: dict, graph) -> set[str]:
+    """The addresses ``targets`` name (an address, a matrix stage's name, or a shell pattern of
+    either) and every stage they depend on; ValueError naming a target that matches nothing."""
+    import fnmatch
+
+    import networkx as nx
+
+    chosen: set[str] = set()
+    for t in targets:
+        hit = {a for a in stages if fnmatch.fnmatchcase(a, t) or fnmatch.fnmatchcase(_group(a), t)}
+        if not hit:
+            raise ValueError(f"target {t!r} matches no stage of dvc.yaml (stages: {_some(sorted({_group(a) for a in stages}), 40)})")
+        chosen |= hit
+    for a in list(chosen):
+        chosen |= {s.addressing for s in nx.descendants(graph, stages[a])}  # what it depends on
+    return chosen
+
+
+def plan(mode: str, targets: list[str] | None = None) -> tuple[list[Step], list[str], dict[str, str]]:
+    """The steps ``mode`` runs, in order (with ``targets``: only those stages and their upstream);
+    for ``verify`` also the training stages that differ from dvc.lock (then nothing can be
+    verified) and the stages left out because an input is not shipped (stage -> the input, or the
+    upstream stage left out)."""
     import networkx as nx
     from dvc.repo import Repo
 
@@ -106,6 +129,9 @@ def plan(mode: str) -> tuple[list[Step], list[str], dict[str, str]]:
         stages = {s.addressing: s for s in repo.index.stages}
         file_order = list(stages)
         order = [s.addressing for s in reversed(list(nx.topological_sort(graph)))]
+        if targets:
+            scope = select(targets, stages, graph)
+            order = [a for a in order if a in scope]
         blocked: list[str] = []
         unshipped: dict[str, str] = {}
         if mode == "rebuild":
@@ -121,6 +147,7 @@ def plan(mode: str) -> tuple[list[Step], list[str], dict[str, str]]:
             todo = set(stale)
             for a in stale:  # everything downstream reruns once its inputs change
                 todo |= {s.addressing for s in nx.ancestors(graph, stages[a])}
+            todo &= set(order)  # within the targets' scope
         deps = {a: {s.addressing for s in graph.successors(stages[a])} & todo for a in todo}
         cmds = {a: stages[a].cmd for a in todo}
     times = _times()
@@ -375,6 +402,7 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--dry", action="store_true", help="print the plan and its estimated cost, run nothing")
     ap.add_argument("--no-push", action="store_true", help="do not push the DVC cache to the default remote")
+    ap.add_argument("targets", nargs="*", help="stages (names, members or shell patterns) to run with what they need")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
     if args.mode == "verify":
@@ -383,7 +411,11 @@ def main(argv=None) -> int:
             print(f"verify: the working tree differs from the commit before anything ran ({_some(dirty, 5)}); "
                   "commit or restore them first", file=sys.stderr)
             return 1
-    steps, blocked, unshipped = plan(args.mode)
+    try:
+        steps, blocked, unshipped = plan(args.mode, args.targets)
+    except ValueError as exc:
+        print(f"{args.mode}: {exc}", file=sys.stderr)
+        return 2
     if blocked:
         print(f"verify: {len(blocked)} training stage(s) differ from dvc.lock ({_some(blocked, 4)}): the shipped "
               "policies are not what the code and params train; run `make repro` first", file=sys.stderr)

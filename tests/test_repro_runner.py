@@ -115,6 +115,18 @@ def test_fresh_clone_is_a_no_op_and_a_params_change_reruns_what_it_touches(proje
     assert set(times) == {"train@0", "train@1", "summary"}
 
 
+def test_targets_run_only_those_stages_and_what_they_need(project):
+    out = _repro(project, "--dry", "train@1").stdout
+    assert "1 stage(s), 1 run(s)" in out and re.search(r"^\s+1\. train\s+1 run", out, re.M), out
+    out = _repro(project, "--dry", "summ*").stdout  # a pattern; the summary needs both trainings
+    assert [m.group(1) for m in re.finditer(r"^\s+\d+\. (\S+)", out, re.M)] == ["train", "summary"], out
+    _repro(project, "cheap")
+    assert (project / "cheap.txt").exists() and not (project / "summary.txt").exists()
+    assert "nothing to run" in _repro(project, "cheap").stdout
+    bad = _repro(project, "nosuch*", check=False)
+    assert bad.returncode == 2 and "target 'nosuch*' matches no stage of dvc.yaml" in bad.stderr, bad.stderr
+
+
 def test_verify_rederives_downstream_of_training_byte_for_byte(project):
     _repro(project)
     _commit_all(project)
