@@ -54,7 +54,7 @@ def sweep_reference(t: float) -> np.ndarray:
 
 def mpc_times(c12, qpsol: str, steps: int) -> dict:
     mpc = TeleopMPC(c12.mpc.model_copy(update={"qpsol": qpsol}), c12.reward, c12.scene,
-                    c12.env.control_dt)
+                    c12.env.control_dt, bound=c12.env.action_bound)
     dt = c12.env.control_dt
     q = ur5.home_qpos()
     mpc.reset(q)

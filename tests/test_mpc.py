@@ -14,6 +14,7 @@ from selfconf.robots import ur5
 
 DT = 0.05
 SCENE = TeleopSceneCfg()
+BOUND = "speed_limits"  # |u| <= the UR5's own speeds (ch12.env.action_bound; a number caps them)
 SPHERES = MPCCfg().spheres
 QPSOLS = ("qpoases", "osqp")
 
@@ -169,7 +170,7 @@ def test_reference_predictor_is_exact_on_a_ramp():
 
 # ------------------------------------------------------------------------------------------ the MPC
 def _mpc(qpsol, **kw):
-    return TeleopMPC(MPCCfg(qpsol=qpsol, **kw), RewardCfg(), SCENE, DT)
+    return TeleopMPC(MPCCfg(qpsol=qpsol, **kw), RewardCfg(), SCENE, DT, bound=BOUND)
 
 
 @pytest.mark.parametrize("qpsol", QPSOLS)
@@ -231,7 +232,7 @@ def test_qp_solvers_and_condensing_agree():
     target = np.array([0.3, 0.42, 0.0])
     us = []
     for qpsol, condensed in (("qpoases", True), ("qpoases", False), ("osqp", False)):
-        mpc = TeleopMPC(MPCCfg(qpsol=qpsol), RewardCfg(), SCENE, DT, condensed=condensed)
+        mpc = TeleopMPC(MPCCfg(qpsol=qpsol), RewardCfg(), SCENE, DT, condensed=condensed, bound=BOUND)
         mpc.reset(q)
         qq = q.copy()
         for _ in range(5):
@@ -271,3 +272,21 @@ def test_infeasible_start_falls_back_without_raising(qpsol):
     assert mpc.last_stats["solve_s"] > 0
     u = mpc.act(q, target)                                           # feasible again
     assert not mpc.last_stats["qp_failed"] and mpc.last_stats["violation"] <= 1e-6
+
+
+def test_the_action_bound_of_the_task_bounds_the_mpc_too():
+    """ch12.env.action_bound caps the MPC's u as it caps the DRL agent's action (D12.5): the plan
+    keeps within it and a far target saturates it."""
+    mpc = TeleopMPC(MPCCfg(), RewardCfg(), SCENE, DT, bound=0.5)
+    np.testing.assert_array_equal(mpc.vmax, np.minimum(0.5, ur5.velocity_limits()))
+    q = _ik(np.array([-0.35, 0.42, 0.0]), ur5.home_qpos())
+    mpc.reset(q)
+    peak = 0.0
+    for _ in range(8):
+        u = mpc.act(q, np.array([0.35, 0.42, 0.3]))
+        assert np.all(np.abs(mpc.plan.u) <= 0.5 + 1e-9)
+        peak = max(peak, float(np.abs(u).max()))
+        q = q + DT * u
+    assert peak > 0.45  # the bound is what limits it
+    with pytest.raises(ValueError, match="ch12.env.action_bound"):
+        TeleopMPC(MPCCfg(), RewardCfg(), SCENE, DT, bound="fast")

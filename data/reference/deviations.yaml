@@ -180,7 +180,7 @@
 - id: D9.11
   topic: The bound on the action qdot* (Sec 9.2.2, Eq 9.5)
   thesis: "The action is the vector of joint-velocity references qdot*; no bound on it is given (a TensorFlow NAF feeds its tanh mu, in [-1, 1], to the simulator as it is)."
-  choice: "ch9.env.action_bound: 1.0 rad/s since the ablation (mu's [-1, 1] read as rad/s; the planner mode of Algorithm 3 keeps to it too); 'speed_limits' maps [-1, 1] to each joint's maximum speed (2.0-7.5 rad/s on the Comau), as before the ablation; a bound is never above a joint's speed. ch9_ablation compares the two. The same key bounds the UR5 (ch12.env: 1.0 rad/s too, while the MPC of Chapter 12 keeps the UR5's own speed limits as its bounds) and the VT6 (which takes ch9.env), each capped by its own speeds."
+  choice: "ch9.env.action_bound: 1.0 rad/s since the ablation (mu's [-1, 1] read as rad/s; the planner mode of Algorithm 3 keeps to it too); 'speed_limits' maps [-1, 1] to each joint's maximum speed (2.0-7.5 rad/s on the Comau), as before the ablation; a bound is never above a joint's speed. ch9_ablation compares the two. The same key bounds the UR5 (ch12.env: 1.0 rad/s too, for the DRL agent and the MPC alike, D12.5) and the VT6 (which takes ch9.env), each capped by its own speeds."
   params: [ch9.env.action_bound, ch12.env.action_bound]
 - id: D9.12
   topic: Height of the obstacle's path (Secs 9.2.3, 9.3, 10.2)
@@ -245,8 +245,8 @@
 - id: D12.5
   topic: The MPC solver (Sec 12.5.1)
   thesis: "ACADO code generation, multiple shooting, Gauss-Newton Hessian, SQP with condensed QPs solved by qpOASES; ROS on a laptop."
-  choice: "CasADi 3.8 (selfconf/mpc/teleop_mpc.py), no code generation: the same multiple-shooting FHOCP (12.5), Gauss-Newton SQP (3 iterations per step at most, warm-started from the shifted plan), the condensed QP in du solved by CasADi's qpOASES (OSQP on the sparse QP as an option). Seven spheres fixed to the links cover the six collision capsules; the box is enclosed by the smallest axis-aligned ellipsoid (semi-axes sqrt(3) x half-extents); a sphere of radius r clears it when outside an ellipsoid that contains the ellipsoid's Minkowski sum with the ball (b_j^2 = a_j^2 + r^2 + r(s + a_j^2/s), s minimising the volume; a_j + r would not be conservative); the table is a plane under every sphere. p* is extrapolated with a 3-step backward-difference speed. A failed QP never stops a run: the step keeps the last good iterate or the shifted plan, and the failures are counted."
-  params: [ch12.mpc]
+  choice: "CasADi 3.8 (selfconf/mpc/teleop_mpc.py), no code generation: the same multiple-shooting FHOCP (12.5), Gauss-Newton SQP (3 iterations per step at most, warm-started from the shifted plan), the condensed QP in du solved by CasADi's qpOASES (OSQP on the sparse QP as an option). Seven spheres fixed to the links cover the six collision capsules; the box is enclosed by the smallest axis-aligned ellipsoid (semi-axes sqrt(3) x half-extents); a sphere of radius r clears it when outside an ellipsoid that contains the ellipsoid's Minkowski sum with the ball (b_j^2 = a_j^2 + r^2 + r(s + a_j^2/s), s minimising the volume; a_j + r would not be conservative); the table is a plane under every sphere. p* is extrapolated with a 3-step backward-difference speed. (12.5) bounds neither q nor u; ours keeps q in the joint ranges and |u| within ch12.env.action_bound, the DRL agent's own bound (Sec 12.5.2 finds the two controllers' inputs of consistent amplitude), capped by the UR5's speeds. A failed QP never stops a run: the step keeps the last good iterate or the shifted plan, and the failures are counted."
+  params: [ch12.mpc, ch12.env.action_bound]
 - id: D12.6
   topic: Real-time experiments (Sec 12.5)
   thesis: "25 experiments on the real UR5; Set 1 with DRL live, Set 2 with MPC live on a faster reference; the other controller given the recorded reference."

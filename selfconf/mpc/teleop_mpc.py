@@ -76,6 +76,7 @@ import casadi as ca
 import numpy as np
 
 from selfconf.config import MPCCfg, RewardCfg, TeleopSceneCfg
+from selfconf.envs.actions import action_bound
 from selfconf.robots import ur5
 
 #: SQP stops early when max |dw| falls below this (rad and rad/s; ours).
@@ -221,8 +222,9 @@ class TeleopMPC:
     """
 
     def __init__(self, cfg: MPCCfg, reward: RewardCfg, scene: TeleopSceneCfg, dt: float,
-                 condensed: bool | None = None):
-        """``condensed``: solve the condensed QP in du (ACADO's way) instead of the sparse one in
+                 condensed: bool | None = None, *, bound: object):
+        """``bound``: ``EnvCfg.action_bound``, the bound on u (capped by the UR5's speed limits).
+        ``condensed``: solve the condensed QP in du (ACADO's way) instead of the sparse one in
         (dq, du); by default (None) condensed with qpOASES, sparse with OSQP (ours, the faster
         pairing of each: a dense active-set solver scales with the cube of the variables)."""
         if len(cfg.spheres) == 0:
@@ -233,7 +235,9 @@ class TeleopMPC:
         self.radii = np.array([s[4] for s in self.spheres])
         self.e_centre, self.e_semi = ellipsoid(scene)
         self.table_z = float(scene.table_z)
-        self.vmax = ur5.velocity_limits()
+        # |u| <= the bound of the task's action (ours: (12.5) has none): the DRL agent's own, so that
+        # both controllers command the arm through the same velocity references (D12.5)
+        self.vmax = action_bound(ur5.velocity_limits(), bound, "ch12.env.action_bound")
         self.qlim = ur5.joint_limits()
         self.predictor = ReferencePredictor(dt, cfg.speed_window)
         N, n = self.N, 6

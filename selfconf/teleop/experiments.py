@@ -33,7 +33,7 @@ def make_mpc(p: Params):
     from selfconf.mpc.teleop_mpc import TeleopMPC
 
     c = p.ch12
-    return TeleopMPC(c.mpc, c.reward, c.scene, c.env.control_dt)
+    return TeleopMPC(c.mpc, c.reward, c.scene, c.env.control_dt, bound=c.env.action_bound)
 
 
 def mpc_runs(mpc, references: Sequence[np.ndarray], p: Params, trace: bool = True) -> tuple[dict, float, int]:
