@@ -278,8 +278,10 @@ stages:
       - ch6.naf
       - ch6.validation
     outs:
-      - ${data_dir}/ch6/eval/cost${item.cost}_s${item.seed}.json
-      - ${data_dir}/ch6/eval/cost${item.cost}_s${item.seed}.npz
+      - ${data_dir}/ch6/eval/cost${item.cost}_s${item.seed}.json:
+          cache: false
+      - ${data_dir}/ch6/eval/cost${item.cost}_s${item.seed}.npz:
+          cache: false
 
   ch6_summary:
     cmd: python pipeline/ch6_summary.py
@@ -1140,7 +1142,8 @@ stages:
       - ch12.scene
       - ch12.eval
     outs:
-      - ${data_dir}/ch12/eval/drl_s${item.seed}.json
+      - ${data_dir}/ch12/eval/drl_s${item.seed}.json:
+          cache: false
 
   ch12_experiments:
     cmd: python pipeline/ch12_experiments.py
