@@ -4,6 +4,7 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+CLUSTER_STAMP := $(VENV)/.installed-cluster
 
 export OMP_NUM_THREADS := 1
 export SOURCE_DATE_EPOCH := 0
@@ -11,7 +12,7 @@ export MPLBACKEND := Agg
 # No on-screen GL anywhere; the one rendering stage (Figure 9.10) asks for EGL itself.
 export MUJOCO_GL := disable
 
-.PHONY: repro verify rebuild test bench venv clean-venv
+.PHONY: repro verify rebuild test bench venv cluster clean-venv
 
 venv: $(STAMP)
 
@@ -24,22 +25,34 @@ $(STAMP): requirements.lock pyproject.toml
 	$(BIN)/python -c "from selfconf.planning.sbl import stray_libraries as s; [p.unlink() for p in s()]"
 	touch $(STAMP)
 
+# The optional Ray backend (`make repro BACKEND=ray`; RAY_ADDRESS joins a running cluster), also what
+# the tests of that backend need.
+cluster: $(CLUSTER_STAMP)
+
+$(CLUSTER_STAMP): $(STAMP) requirements-cluster.lock
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -c requirements.lock -r requirements-cluster.lock
+	touch $(CLUSTER_STAMP)
+
 # pipeline/repro.py: the plan and its cost, then dvc repro with the matrices in parallel processes.
 # repro: what is out of date (a fresh clone with the shipped results: nothing); verify: re-derive
 # everything downstream of training from the shipped policies and compare bytes; rebuild: all.
 # TARGETS (optional): stages or patterns, with what they need (make repro TARGETS="ch12_summary ch6_*").
+# BACKEND=ray: every run a Ray task (pipeline/cluster.py), on a local Ray or the cluster at RAY_ADDRESS.
 JOBS ?= $(shell nproc)
 TARGETS ?=
-repro: $(STAMP)
-	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python pipeline/repro.py --jobs $(JOBS) $(TARGETS)
+BACKEND ?= local
+BACKEND_DEPS := $(STAMP) $(if $(filter ray,$(BACKEND)),$(CLUSTER_STAMP))
+RUN := PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python pipeline/repro.py --jobs $(JOBS) --backend $(BACKEND)
+repro: $(BACKEND_DEPS)
+	$(RUN) $(TARGETS)
 
-verify: $(STAMP)
-	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python pipeline/repro.py --mode verify --jobs $(JOBS) $(TARGETS)
+verify: $(BACKEND_DEPS)
+	$(RUN) --mode verify $(TARGETS)
 
-rebuild: $(STAMP)
-	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python pipeline/repro.py --mode rebuild --jobs $(JOBS) $(TARGETS)
+rebuild: $(BACKEND_DEPS)
+	$(RUN) --mode rebuild $(TARGETS)
 
-test: $(STAMP)
+test: $(STAMP) $(CLUSTER_STAMP)
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python -m pytest -q
 
 # The benchmarks' peers come from the optional `bench` extra, constrained to requirements.lock so that

@@ -63,6 +63,7 @@ class Step:
     cmds: dict[str, str]
     parallel: bool
     seconds: dict[str, float | None] = field(default_factory=dict)
+    outs: dict[str, list[str]] = field(default_factory=dict)  # address -> its outputs (paths)
 
     def estimate(self, jobs: int) -> float | None:
         known = [s for s in self.seconds.values() if s is not None]
@@ -116,11 +117,11 @@ def select(targets: list[str], stages: dict, graph) -> set[str]:
     return chosen
 
 
-def plan(mode: str, targets: list[str] | None = None) -> tuple[list[Step], list[str], dict[str, str]]:
+def plan(mode: str, targets: list[str] | None = None) -> tuple[list[Step], list[str], dict[str, str], list[str]]:
     """The steps ``mode`` runs, in order (with ``targets``: only those stages and their upstream);
     for ``verify`` also the training stages that differ from dvc.lock (then nothing can be
     verified) and the stages left out because an input is not shipped (stage -> the input, or the
-    upstream stage left out)."""
+    upstream stage left out), and every address in dvc.yaml's order."""
     import networkx as nx
     from dvc.repo import Repo
 
@@ -150,6 +151,7 @@ def plan(mode: str, targets: list[str] | None = None) -> tuple[list[Step], list[
             todo &= set(order)  # within the targets' scope
         deps = {a: {s.addressing for s in graph.successors(stages[a])} & todo for a in todo}
         cmds = {a: stages[a].cmd for a in todo}
+        outs = {a: [os.path.relpath(o.fs_path) for o in stages[a].outs] for a in todo}
     times = _times()
 
     units: dict[str, list[str]] = {}  # a matrix stage's members run as one step, in parallel
@@ -161,7 +163,7 @@ def plan(mode: str, targets: list[str] | None = None) -> tuple[list[Step], list[
         inner = {d for m in ms for d in deps[m]} & set(ms)
         assert not inner, f"members of the matrix stage {u} depend on each other ({sorted(inner)}): run them in order"
     steps = {u: Step(u, _population_order(ms), {m: cmds[m] for m in ms}, "@" in ms[0],
-                     {m: times.get(m) for m in ms}) for u, ms in units.items()}
+                     {m: times.get(m) for m in ms}, {m: outs[m] for m in ms}) for u, ms in units.items()}
     # Kahn's algorithm, cheapest ready step first (unknown cost last, then dvc.yaml order)
     listed = [_group(a) for a in file_order]
     rank = {u: listed.index(u) for u in units}  # dvc.yaml's order
@@ -178,7 +180,37 @@ def plan(mode: str, targets: list[str] | None = None) -> tuple[list[Step], list[
                 d.discard(u)
                 if not d:
                     heapq.heappush(ready, (cost[v], v))
-    return out, blocked, unshipped
+    return out, blocked, unshipped, file_order
+
+
+def canonical_lock(order: list[str], path: Path = Path("dvc.lock")) -> bool:
+    """Put dvc.lock's stages in dvc.yaml's ``order``, each entry's bytes kept; True if it moved any.
+
+    DVC keeps an entry where the stage was first recorded and appends new ones, so the order in
+    which parallel runs finish (which a local pool or a Ray cluster decides) would show in the file;
+    after this, two runs of the same plan give the same bytes whichever backend ran them."""
+    if not path.is_file():
+        return False
+    lines = path.read_text().splitlines(keepends=True)
+    try:
+        start = lines.index("stages:\n") + 1
+    except ValueError:
+        return False
+    head, blocks = lines[:start], []
+    for line in lines[start:]:
+        if line.startswith("  ") and not line.startswith("   "):  # "  <address>:" opens an entry
+            blocks.append([line])
+        elif blocks:
+            blocks[-1].append(line)
+        else:
+            return False  # not the layout DVC writes: leave it alone
+    rank = {a: i for i, a in enumerate(order)}
+    name = lambda b: b[0].strip().rstrip(":").strip("'\"")  # noqa: E731
+    ordered = sorted(blocks, key=lambda b: (rank.get(name(b), len(rank)), name(b)))
+    if ordered == blocks:
+        return False
+    path.write_text("".join(head + [l for b in ordered for l in b]))
+    return True
 
 
 def _locked() -> set[str]:
@@ -263,14 +295,67 @@ class Interrupted(Exception):
     pass
 
 
-class Runner:
-    """Runs steps' members in worker processes, records them, and shows one progress line."""
+class LocalBackend:
+    """Runs commands as processes of this machine (the default backend)."""
 
-    def __init__(self, steps: list[Step], jobs: int, force: bool):
+    def __init__(self):
+        self.children: set[subprocess.Popen] = set()
+        self.lock = threading.Lock()
+        self.stopping = False
+
+    def describe(self) -> str:
+        return f"local processes ({os.cpu_count()} CPU(s) here)"
+
+    def run(self, args: str | list[str], log_path: Path, outs: list[str]) -> int:
+        with open(log_path, "w") as log, self.lock:
+            if self.stopping:
+                return 130
+            proc = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+                                    shell=isinstance(args, str))
+            self.children.add(proc)
+        try:
+            return proc.wait()
+        finally:
+            with self.lock:
+                self.children.discard(proc)
+
+    def stop(self) -> None:
+        with self.lock:
+            self.stopping = True
+            for proc in list(self.children):
+                try:
+                    os.killpg(proc.pid, signal.SIGTERM)
+                except ProcessLookupError:
+                    pass
+        for proc in list(self.children):
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+
+    def close(self) -> None:
+        pass
+
+
+def make_backend(name: str, jobs: int, retries: int):
+    """``local`` (processes here) or ``ray`` (pipeline/cluster.py; ``RAY_ADDRESS`` joins a cluster)."""
+    if name == "local":
+        return LocalBackend()
+    try:
+        from cluster import RayBackend
+    except ImportError as exc:  # ray is the optional `cluster` extra
+        raise SystemExit(f"--backend ray needs Ray: make cluster (the `cluster` extra, requirements-cluster.lock): {exc}") from None
+    return RayBackend(jobs, retries)
+
+
+class Runner:
+    """Runs steps' members through a backend, records them, and shows one progress line."""
+
+    def __init__(self, steps: list[Step], jobs: int, force: bool, backend=None):
         from tqdm import tqdm
 
         self.steps, self.jobs, self.force = steps, jobs, force
-        self.children: set[subprocess.Popen] = set()
+        self.backend = backend or LocalBackend()
         self.lock = threading.Lock()
         self.stopping = False
         self.done_runs = 0
@@ -280,19 +365,6 @@ class Runner:
         total = sum(t if t is not None else self.default for s in steps for t in s.seconds.values())
         self.bar = tqdm(total=round(total), unit="s", unit_scale=False, dynamic_ncols=True, smoothing=0.05,
                         bar_format="{desc} |{bar}| ETA {remaining}", file=sys.stderr)
-
-    def _popen(self, args, log) -> int:
-        with self.lock:
-            if self.stopping:
-                raise Interrupted
-            proc = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
-                                    shell=isinstance(args, str))
-            self.children.add(proc)
-        try:
-            return proc.wait()
-        finally:
-            with self.lock:
-                self.children.discard(proc)
 
     def _commit(self, address: str) -> int:
         rc = 1
@@ -307,13 +379,12 @@ class Runner:
         LOG_DIR.mkdir(parents=True, exist_ok=True)
         log_path = LOG_DIR / f"{address.replace('@', '_')}.log"
         t0 = time.perf_counter()
-        with open(log_path, "w") as log:
-            if step.parallel:
-                rc = self._popen(step.cmds[address], log)
-                rc = self._commit(address) if rc == 0 and not self.stopping else rc
-            else:
-                args = [sys.executable, "-m", "dvc", "repro", "--single-item", *(["-f"] if self.force else []), address]
-                rc = self._popen(args, log)
+        if step.parallel:
+            rc = self.backend.run(step.cmds[address], log_path, step.outs[address])
+            rc = self._commit(address) if rc == 0 and not self.stopping else rc
+        else:
+            args = [sys.executable, "-m", "dvc", "repro", "--single-item", *(["-f"] if self.force else []), address]
+            rc = self.backend.run(args, log_path, step.outs[address])
         secs = time.perf_counter() - t0
         if rc == 0:
             _record_time(address, secs)
@@ -358,16 +429,7 @@ class Runner:
     def stop(self) -> None:
         with self.lock:
             self.stopping = True
-            for proc in list(self.children):
-                try:
-                    os.killpg(proc.pid, signal.SIGTERM)
-                except ProcessLookupError:
-                    pass
-        for proc in list(self.children):
-            try:
-                proc.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
+        self.backend.stop()
 
 
 def _still_outdated(addresses: list[str]) -> list[str]:
@@ -402,6 +464,9 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--dry", action="store_true", help="print the plan and its estimated cost, run nothing")
     ap.add_argument("--no-push", action="store_true", help="do not push the DVC cache to the default remote")
+    ap.add_argument("--backend", choices=("local", "ray"), default="local",
+                    help="where runs execute: local processes, or Ray tasks (RAY_ADDRESS joins a cluster; pipeline/cluster.py)")
+    ap.add_argument("--retries", type=int, default=3, help="ray: times a run is retried when its worker dies")
     ap.add_argument("targets", nargs="*", help="stages (names, members or shell patterns) to run with what they need")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
@@ -412,7 +477,7 @@ def main(argv=None) -> int:
                   "commit or restore them first", file=sys.stderr)
             return 1
     try:
-        steps, blocked, unshipped = plan(args.mode, args.targets)
+        steps, blocked, unshipped, order = plan(args.mode, args.targets)
     except ValueError as exc:
         print(f"{args.mode}: {exc}", file=sys.stderr)
         return 2
@@ -428,16 +493,22 @@ def main(argv=None) -> int:
     print(describe(steps, args.jobs, args.mode), flush=True)
     if args.dry:
         return 0
-    runner = Runner(steps, args.jobs, force=args.mode != "repro")
+    backend = make_backend(args.backend, args.jobs, args.retries)
+    print(f"backend: {backend.describe()}", flush=True)
+    runner = Runner(steps, args.jobs, force=args.mode != "repro", backend=backend)
     try:
         failed = runner.run()
     except (KeyboardInterrupt, Interrupted):
         runner.stop()
         runner.bar.close()
+        backend.close()
+        canonical_lock(order)
         print(f"\ninterrupted: {runner.done_runs} of {runner.total_runs} runs finished and recorded; "
               f"run `make {args.mode}` again to go on (trainings resume from their last resume point)", file=sys.stderr)
         return 130
     runner.bar.close()
+    backend.close()
+    canonical_lock(order)
     if failed:
         logs = ", ".join(str(LOG_DIR / f"{a.replace('@', '_')}.log") for a in failed)
         print(f"stopping: {len(failed)} run(s) failed; see {logs}", file=sys.stderr)

@@ -70,7 +70,8 @@ def _repro(cwd, *args, check=True):
 @pytest.fixture
 def project(tmp_path):
     (tmp_path / "pipeline").mkdir()
-    shutil.copy2(ROOT / "pipeline" / "repro.py", tmp_path / "pipeline" / "repro.py")
+    for name in ("repro.py", "cluster.py"):
+        shutil.copy2(ROOT / "pipeline" / name, tmp_path / "pipeline" / name)
     (tmp_path / "dvc.yaml").write_text(DVC_YAML)
     (tmp_path / "params.yaml").write_text("lr: 1\n")
     (tmp_path / "benchmarks" / "results").mkdir(parents=True)
@@ -113,6 +114,15 @@ def test_fresh_clone_is_a_no_op_and_a_params_change_reruns_what_it_touches(proje
     assert (clone / "summary.txt").read_text() == "policy 0 2|policy 1 2"
     times = json.loads((clone / "data" / "logs" / "stage_seconds.json").read_text())
     assert set(times) == {"train@0", "train@1", "summary"}
+
+
+def test_the_runner_records_what_a_serial_dvc_repro_would(project):
+    _repro(project)
+    first = (project / "dvc.lock").read_text()
+    _sh([sys.executable, "-m", "dvc", "repro", "-f"], project)
+    assert (project / "dvc.lock").read_text() == first
+    # the entries stand in dvc.yaml's order, whichever member finished first
+    assert re.findall(r"^  (\S+):$", first, re.M) == ["summary", "train@0", "train@1", "cheap"]
 
 
 def test_targets_run_only_those_stages_and_what_they_need(project):
