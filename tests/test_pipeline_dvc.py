@@ -1,9 +1,8 @@
 """End to end: the smoke configuration of the whole DVC pipeline, run in a temporary copy.
 
-`make repro`'s runner on its Ray backend (every run a task of a local Ray, recorded by `dvc commit`)
-then `make rebuild`'s on the local backend (processes) must give byte-identical dvc.lock, metrics,
-figures and thesis_tables.md, and a third, plain `dvc repro` must rerun nothing (that the runner
-records what a serial `dvc repro -f` would is checked on a tiny project, tests/test_repro_runner.py). Also checks that a bad
+`make repro`'s runner (parallel matrix stages + `dvc commit`) then a serial `dvc repro -f` must
+give byte-identical dvc.lock, metrics, figures and thesis_tables.md, and a third `dvc repro` must
+rerun nothing. Also checks that a bad
 params.yaml stops the pipeline before any output is written.
 """
 
@@ -66,15 +65,15 @@ def _outputs(root: Path) -> dict[str, bytes]:
 @pytest.fixture(scope="module")
 def smoke_repo(tmp_path_factory):
     repo = _copy_repo(tmp_path_factory.mktemp("smoke"), smoke_params_dict())
-    # what `make repro BACKEND=ray` runs: every run a Ray task, the matrix members recorded by `dvc commit`
-    _run([sys.executable, "pipeline/repro.py", "--jobs", "2", "--backend", "ray"], repo)
+    # what `make repro` runs: matrix stages in parallel processes, recorded by `dvc commit`
+    _run([sys.executable, "pipeline/repro.py", "--jobs", "2"], repo)
     return repo
 
 
 def test_smoke_pipeline_is_deterministic_and_cached(smoke_repo):
     first = _outputs(smoke_repo)
     assert any(k.startswith("figures/fig_5_") for k in first)
-    _run([sys.executable, "pipeline/repro.py", "--jobs", "2", "--mode", "rebuild", "--backend", "local"], smoke_repo)
+    _run([sys.executable, "-m", "dvc", "repro", "-f"], smoke_repo)
     second = _outputs(smoke_repo)
     assert first.keys() == second.keys()
     changed = [k for k in first if first[k] != second[k]]
