@@ -57,7 +57,7 @@ test: $(STAMP) $(CLUSTER_STAMP)
 
 # The benchmarks' peers come from the optional `bench` extra, constrained to requirements.lock so that
 # nothing the runtime pins is moved.
-bench: $(STAMP)
+bench: $(STAMP) $(CLUSTER_STAMP)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -c requirements.lock -e ".[bench]"
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_ism_core.py
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_env.py
@@ -68,6 +68,7 @@ bench: $(STAMP)
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_mpc.py
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_hybrid.py
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_population.py
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_cluster.py
 
 clean-venv:
 	rm -rf $(VENV)
