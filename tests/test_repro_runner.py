@@ -156,14 +156,16 @@ def test_verify_rederives_downstream_of_training_byte_for_byte(project):
     assert stale.returncode == 1 and "2 training stage(s) differ from dvc.lock" in stale.stderr, stale.stderr
 
 
-def test_ctrl_c_stops_the_runs_with_one_line(project):
+@pytest.mark.parametrize("backend", ["local", "ray"])
+def test_ctrl_c_stops_the_runs_with_one_line(project, backend):
     text = (project / "dvc.yaml").read_text().replace(
         "p.Path('models/s${item.seed}.bin')", "__import__('time').sleep(120) or p.Path('models/s${item.seed}.bin')")
     (project / "dvc.yaml").write_text(text)
-    proc = subprocess.Popen([sys.executable, "pipeline/repro.py", "--jobs", "2", "--no-push"], cwd=project, env=_env(),
+    proc = subprocess.Popen([sys.executable, "pipeline/repro.py", "--jobs", "2", "--no-push", "--backend", backend], cwd=project, env=_env(),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.time() + 60
-    while time.time() < deadline and not (project / "data" / "logs" / "train_1.log").exists():
+    log = project / "data" / "logs" / "train_1.log"
+    while time.time() < deadline and not (log.exists() and (backend == "local" or "[ray] attempt" in log.read_text())):
         time.sleep(0.2)
     time.sleep(1.0)
     os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C in a terminal sends to the foreground job
