@@ -676,7 +676,8 @@ stages:
       - ch10.experience_buffer_size
       - ch10.table_10_1
     outs:
-      - ${data_dir}/ch10/train/${ch10.table_10_1.target}_from_${ch10.table_10_1.source}_${item.mode}_s${item.seed}
+      - ${data_dir}/ch10/train/${ch10.table_10_1.target}_from_${ch10.table_10_1.source}_${item.mode}_s${item.seed}:
+          cache: false
       - ${data_dir}/ch10/models/${ch10.table_10_1.target}_from_${ch10.table_10_1.source}_${item.mode}_s${item.seed}
 
   ch10_ex_novo:
@@ -716,7 +717,8 @@ stages:
       - ch9.eval.checkpoint_every
       - ch10.cases.${item.run.case}
     outs:
-      - ${data_dir}/ch10/train/${item.run.case}_ex_novo_s${item.seed}
+      - ${data_dir}/ch10/train/${item.run.case}_ex_novo_s${item.seed}:
+          cache: false
       - ${data_dir}/ch10/models/${item.run.case}_ex_novo_s${item.seed}
 
   ch10_scalability:
@@ -762,7 +764,8 @@ stages:
       - ch10.learning_starts_after_transfer
       - ch10.experience_buffer_size
     outs:
-      - ${data_dir}/ch10/train/${item.run.case}_from_${item.run.source}_${item.mode}_s${item.seed}
+      - ${data_dir}/ch10/train/${item.run.case}_from_${item.run.source}_${item.mode}_s${item.seed}:
+          cache: false
       - ${data_dir}/ch10/models/${item.run.case}_from_${item.run.source}_${item.mode}_s${item.seed}
 
   ch10_summary:
