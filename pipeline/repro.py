@@ -22,13 +22,18 @@ this runner records (``data/logs/stage_seconds.json``), else from the ones measu
 shipped results (``benchmarks/results/stage_seconds.json``). Every stage's own output goes to
 ``data/logs/<stage>.log``. A failed member stops the run after the others finish, with its log
 named; members already recorded are kept. After ``repro``/``rebuild`` the DVC cache is pushed to
-the default remote when one is configured (``.dvc/config``).
+the default remote when one is configured (``.dvc/config``). Where the runs execute is the
+backend's business: local processes (default), or Ray tasks on this machine or a cluster
+(``--backend ray``, ``pipeline/cluster.py``); either way the driver records them, and dvc.lock's
+entries are put in dvc.yaml's order afterwards (:func:`canonical_lock`), so the bytes do not
+depend on which run finished first.
 
 Targets (stage names, matrix members or shell patterns: ``ch12_summary``, ``ch6_*``,
 ``ch9_train@case1-0``) restrict any mode to those stages and what they depend on, as ``dvc repro
 <target>`` would (``make repro TARGETS="ch12_summary ch6_summary"``).
 
-    python pipeline/repro.py [--mode repro|verify|rebuild] [--jobs N] [--dry] [--no-push] [TARGET ...]
+    python pipeline/repro.py [--mode repro|verify|rebuild] [--jobs N] [--dry] [--no-push]
+                             [--backend local|ray] [--retries N] [TARGET ...]
 """
 
 from __future__ import annotations
