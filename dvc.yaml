@@ -913,7 +913,8 @@ stages:
       - ch11.planner
       - ch11.protocol
     outs:
-      - ${data_dir}/ch11/eval/${item.scenario}_${item.strategy}
+      - ${data_dir}/ch11/eval/${item.scenario}_${item.strategy}:
+          cache: false
 
   ch11_cases:
     cmd: python pipeline/ch11_cases.py
@@ -950,7 +951,8 @@ stages:
       - ch10.cases
       - ch11
     outs:
-      - ${data_dir}/ch11/cases
+      - ${data_dir}/ch11/cases:
+          cache: false
 
   ch11_summary:
     cmd: python pipeline/ch11_summary.py

@@ -81,7 +81,9 @@ def test_fresh_clone_plan_reruns_only_what_is_behind(clone):
     line = re.search(r"^\s+\d+\. ch9_ablation\s+(\d+) runs?", proc.stdout, re.M)
     assert (int(line.group(1)) if line else 0) == len(never), (never, proc.stdout)
     groups_behind = {s.split("@")[0] for s in behind}
-    if not behind:
+    if not behind and not never:
         assert "every stage matches dvc.lock: nothing to run" in proc.stdout, proc.stdout
+    elif not behind:  # only the never-run variants, and what summarises them
+        assert planned <= {"ch9_ablation", "ch9_ablation_summary", "report"}, proc.stdout
     else:  # each planned stage is behind itself or downstream of one that is (the report at the end)
         assert groups_behind <= planned | {"report"}, (groups_behind - planned, proc.stdout)
