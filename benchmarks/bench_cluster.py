@@ -19,7 +19,6 @@ import argparse
 import json
 import os
 import re
-import shutil
 import statistics
 import subprocess
 import sys
@@ -27,32 +26,11 @@ import tempfile
 import time
 from pathlib import Path
 
-import yaml
-
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results" / "cluster.json"
-GENERATED = ("figures/", "metrics/", "data/", "thesis_tables.md", "dvc.lock")
-
-
-def _merge(base: dict, over: dict) -> dict:
-    out = dict(base)
-    for k, v in over.items():
-        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
-    return out
-
-
-def _copy(dest: Path) -> None:
-    files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=ROOT, capture_output=True,
-                           text=True, check=True).stdout.split()
-    for rel in files:
-        if rel.startswith(GENERATED) or not (ROOT / rel).is_file():
-            continue
-        (dest / rel).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(ROOT / rel, dest / rel)
-    params = _merge(yaml.safe_load((ROOT / "params.yaml").read_text()),
-                    yaml.safe_load((ROOT / "tests" / "smoke_overrides.yaml").read_text()))
-    (dest / "params.yaml").write_text(yaml.safe_dump(params, sort_keys=False))
-    subprocess.run(["git", "init", "-q"], cwd=dest, check=True)
+sys.path.insert(0, str(ROOT / "tests"))
+from conftest import smoke_params_dict  # noqa: E402  (the smoke params, one home)
+from test_pipeline_dvc import _copy_repo  # noqa: E402  (the checkout copy the smoke test makes)
 
 
 def _run(repo: Path, backend: str, jobs: int, targets: list[str]) -> tuple[float, int, str]:
@@ -81,8 +59,7 @@ def main(argv=None) -> int:
     ray_start = time.perf_counter() - t0
     ray.shutdown()
     with tempfile.TemporaryDirectory() as tmp:
-        repo = Path(tmp)
-        _copy(repo)
+        repo = _copy_repo(Path(tmp), smoke_params_dict())
         walls: dict[str, list[float]] = {"local": [], "ray": []}
         locks: dict[str, str] = {}
         for _ in range(args.repeats):

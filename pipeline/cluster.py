@@ -25,12 +25,15 @@ is not retried: that is a bug or bad input, and its log says which.
 from __future__ import annotations
 
 import ctypes
-import hashlib
 import os
 import signal
 import subprocess
 import threading
 from pathlib import Path
+
+# the streaming md5 that the artifact checks use (private there: renaming it would touch a dep of
+# every stage)
+from selfconf.artifacts import _md5
 
 #: Lines the task writes into the run's log, so a reader (and the tests) can see each attempt.
 ATTEMPT_TAG = "[ray] attempt in worker pid"
@@ -50,11 +53,7 @@ def output_md5s(cwd: str | Path, outs: list[str]) -> dict[str, str]:
         path = root / rel
         files = sorted(p for p in path.rglob("*") if p.is_file()) if path.is_dir() else [path] if path.is_file() else []
         for f in files:
-            h = hashlib.md5()
-            with open(f, "rb") as fh:
-                for chunk in iter(lambda: fh.read(1 << 20), b""):
-                    h.update(chunk)
-            out[str(f.relative_to(root))] = h.hexdigest()
+            out[str(f.relative_to(root))] = _md5(f)
     return out
 
 
