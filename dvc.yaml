@@ -866,7 +866,8 @@ stages:
     matrix:
       scenario: [A, B, C]
       strategy: [e2e, hybrid]
-    cmd: python pipeline/ch11_eval.py --scenario ${item.scenario} --strategy ${item.strategy}
+      shard: ${ch11.protocol.shards}
+    cmd: python pipeline/ch11_eval.py --scenario ${item.scenario} --strategy ${item.strategy} --shard ${item.shard}
     deps:
       - pipeline/ch11_eval.py
       - selfconf/planning/protocol.py
@@ -913,7 +914,7 @@ stages:
       - ch11.planner
       - ch11.protocol
     outs:
-      - ${data_dir}/ch11/eval/${item.scenario}_${item.strategy}:
+      - ${data_dir}/ch11/eval/${item.scenario}_${item.strategy}/shard${item.shard}.npz:
           cache: false
 
   ch11_cases:

@@ -877,6 +877,17 @@ class ProtocolCfg(Strict):
     batch: PosInt = 100  #: episodes side by side (one policy call per step)
     seed_offset: Annotated[int, Field(ge=0)] = 20_000
     random_init: bool = True  #: q0 uniform over the joint ranges (Sec 9.4's definition)
+    #: ours: the repetitions split into len(shards) contiguous blocks, one ch11_eval run each (a
+    #: cluster spreads them; the stacked shards are one unsharded run's results byte for byte)
+    shards: tuple[Annotated[int, Field(ge=0)], ...] = (0,)
+
+    @model_validator(mode="after")
+    def _check_shards(self) -> "ProtocolCfg":
+        if list(self.shards) != list(range(len(self.shards))):
+            raise ValueError(f"shards must be 0, 1, ..., S-1 in order, got {list(self.shards)}")
+        if len(self.shards) > self.n_reps:
+            raise ValueError(f"{len(self.shards)} shards for {self.n_reps} repetitions: at most one shard per repetition")
+        return self
 
 
 class ScenarioCfg(Strict):

@@ -38,7 +38,7 @@ ch10:
   experience_buffer_size: 2000
   table_10_2_seeds: [0]
 ch11:
-  protocol: {grid: [2, 2], n_reps: 2, batch: 4}
+  protocol: {grid: [2, 2], n_reps: 2, batch: 4, shards: [0, 1]}
   weld: {n_runs: 1, n_steps: 40}
   apf: {n_runs: 1}
   planning_problems: 3

@@ -1,9 +1,11 @@
 """End to end: the smoke configuration of the whole DVC pipeline, run in a temporary copy.
 
-`make repro`'s runner (parallel matrix stages + `dvc commit`) then a serial `dvc repro -f` must
-give byte-identical dvc.lock, metrics, figures and thesis_tables.md, and a third `dvc repro` must
-rerun nothing. Also checks that a bad
-params.yaml stops the pipeline before any output is written.
+`make repro`'s runner on the local backend (parallel matrix stages + `dvc commit`), then the same
+runner rebuilding everything as Ray tasks (`--backend ray`, a local Ray of 2 CPUs started by the
+runner), must give byte-identical dvc.lock, metrics, figures and thesis_tables.md; a plain
+`dvc repro` afterwards must rerun nothing (the runner's records are DVC's own; that the runner
+equals a serial `dvc repro -f` is checked on a tiny project in test_repro_runner). Also checks that
+a bad params.yaml stops the pipeline before any output is written.
 """
 
 from __future__ import annotations
@@ -73,11 +75,13 @@ def smoke_repo(tmp_path_factory):
 def test_smoke_pipeline_is_deterministic_and_cached(smoke_repo):
     first = _outputs(smoke_repo)
     assert any(k.startswith("figures/fig_5_") for k in first)
-    _run([sys.executable, "-m", "dvc", "repro", "-f"], smoke_repo)
+    ray = _run([sys.executable, "pipeline/repro.py", "--mode", "rebuild", "--backend", "ray", "--jobs", "2",
+                "--no-push"], smoke_repo)
+    assert "backend: ray: 1 node(s), 2 CPU(s) (local)" in ray.stdout, ray.stdout
     second = _outputs(smoke_repo)
     assert first.keys() == second.keys()
     changed = [k for k in first if first[k] != second[k]]
-    assert not changed, f"outputs differ between two runs with the same params: {changed}"
+    assert not changed, f"outputs differ between the local and the Ray backend with the same params: {changed}"
     third = _run([sys.executable, "-m", "dvc", "repro"], smoke_repo)
     assert "Running stage" not in third.stdout, third.stdout
     status = _run([sys.executable, "-m", "dvc", "status"], smoke_repo)
@@ -177,8 +181,16 @@ def test_smoke_report_judges_chapter_11(smoke_repo):
         assert (smoke_repo / "figures" / f"fig_{number}.png").stat().st_size > 1000, number
     import numpy as np
 
-    with np.load(smoke_repo / "data" / "ch11" / "eval" / "C_hybrid" / "results.npz") as z:
-        assert z["i_t"].shape == (2, 4) and z["targets"].shape == (4, 3)  # n_reps x the 2 x 2 grid
+    from selfconf.config import load_params
+    from selfconf.planning.protocol import load_results
+
+    for shard in (0, 1):  # one repetition per shard, run as separate ch11_eval members
+        with np.load(smoke_repo / "data" / "ch11" / "eval" / "C_hybrid" / f"shard{shard}.npz") as z:
+            assert list(z["reps"]) == [shard] and z["i_t"].shape == (1, 4)
+    p = load_params(smoke_repo / "params.yaml")
+    p = p.model_copy(update={"data_dir": str(smoke_repo / p.data_dir)})
+    z = load_results(p, "C", "hybrid")
+    assert z["i_t"].shape == (2, 4) and z["targets"].shape == (4, 3)  # n_reps x the 2 x 2 grid
     assert (smoke_repo / "data" / "ch11" / "train" / "case_c_s0" / "weights.npz").exists()
 
 

@@ -193,3 +193,52 @@ def test_run_episodes_indices_and_determinism():
 def test_planner_config_rejects_bad_values():
     with pytest.raises(ValueError):
         PlannerCfg(speed_scale=1.5)
+
+
+def _protocol_params(tmp_path, n_reps: int, shards) -> object:
+    """P on a 1 x 2 grid of 30-step episodes, data_dir in tmp_path with the shipped scenario-A policy."""
+    import shutil
+
+    from selfconf.planning.scenarios import run_paths
+    from selfconf.rl.training import WEIGHTS
+
+    short = P.model_copy(update={
+        "data_dir": str(tmp_path),
+        "ch9": P.ch9.model_copy(update={"env": P.ch9.env.model_copy(update={"n_steps": 30})}),
+        "ch11": P.ch11.model_copy(update={"protocol": P.ch11.protocol.model_copy(
+            update={"grid": (1, 2), "n_reps": n_reps, "batch": 2, "shards": tuple(shards)})})})
+    src, dst = run_paths(P, "A").train / WEIGHTS, run_paths(short, "A").train / WEIGHTS
+    if not dst.exists():
+        dst.parent.mkdir(parents=True)
+        shutil.copy(src, dst)
+    return short
+
+
+def test_protocol_shards_stack_to_the_unsharded_results(tmp_path):
+    whole = _protocol_params(tmp_path / "whole", 3, [0])
+    protocol.evaluate(whole, "A", "hybrid", protocol.eval_dir(whole, "A", "hybrid"), tmp_path / "w0", 0, progress=False)
+    ref = protocol.load_results(whole, "A", "hybrid")
+    split = _protocol_params(tmp_path / "split", 3, [0, 1])
+    assert [list(protocol.shard_reps(split, k)) for k in (0, 1)] == [[0], [1, 2]]
+    for shard in (1, 0):  # any order, any worker
+        protocol.evaluate(split, "A", "hybrid", protocol.eval_dir(split, "A", "hybrid"), tmp_path / "w1", shard,
+                          progress=False)
+    got = protocol.load_results(split, "A", "hybrid")
+    assert ref.keys() == got.keys() and ref["i_t"].shape == (3, 2)
+    for k in ref:
+        np.testing.assert_array_equal(got[k], ref[k], err_msg=k)
+    assert not (tmp_path / "w1").exists() or not any((tmp_path / "w1").iterdir())  # resume files gone
+
+
+def test_protocol_shards_cover_every_repetition_once_and_errors_name_the_member(tmp_path):
+    p = _protocol_params(tmp_path, 30, range(4))
+    blocks = [list(protocol.shard_reps(p, k)) for k in range(4)]
+    assert sum(blocks, []) == list(range(30)) and [len(b) for b in blocks] == [7, 8, 7, 8]
+    with pytest.raises(ValueError, match="not one of ch11.protocol.shards"):
+        protocol.shard_reps(p, 4)
+    with pytest.raises(FileNotFoundError, match=r"ch11_eval@A-e2e-0"):
+        protocol.load_results(p, "A", "e2e")
+    with pytest.raises(ValueError, match="0, 1, ..., S-1"):
+        P.ch11.protocol.model_validate({**P.ch11.protocol.model_dump(), "shards": [1, 2]})
+    with pytest.raises(ValueError, match="at most one shard per repetition"):
+        P.ch11.protocol.model_validate({**P.ch11.protocol.model_dump(), "n_reps": 2, "shards": [0, 1, 2]})

@@ -155,13 +155,37 @@ RESULT_KEYS = ("i_f", "i_t", "final_d_t", "min_d_obstacle", "drl_share", "switch
                "plan_failures", "ik_failures", "jitter")
 
 
-def evaluate(p: Params, scenario: str, strategy: str, out_dir, work_dir, *, progress: bool = True) -> dict:
-    """The whole protocol of one scenario and strategy: ``n_reps`` x the target grid, in batches of
-    ``protocol.batch`` episodes; each finished repetition is kept in ``work_dir``, so an interrupted
-    run resumes there with the same result. Writes ``out_dir/results.npz`` (RESULT_KEYS, arrays
-    (n_reps, n_targets), and the targets) and returns the per-key means."""
+def shard_reps(p: Params, shard: int) -> range:
+    """The repetitions run by ``shard`` (``ch11.protocol.shards``): contiguous blocks of the
+    ``n_reps``, so each shard runs whole repetitions in the same batches as one unsharded run, and
+    the stacked shards are its results byte for byte, whichever worker ran which shard."""
     cfg = p.ch11.protocol
-    out_dir, work_dir = Path(out_dir), Path(work_dir)
+    n = len(cfg.shards)
+    if shard not in cfg.shards:
+        raise ValueError(f"shard {shard} is not one of ch11.protocol.shards {list(cfg.shards)}")
+    return range(shard * cfg.n_reps // n, (shard + 1) * cfg.n_reps // n)
+
+
+def eval_dir(p: Params, scenario: str, strategy: str) -> Path:
+    """Where the protocol's shards of a scenario and strategy go (``ch11_eval``'s outputs)."""
+    return Path(p.data_dir) / "ch11" / "eval" / f"{scenario}_{strategy}"
+
+
+def shard_path(out_dir, shard: int) -> Path:
+    return Path(out_dir) / f"shard{shard}.npz"
+
+
+def evaluate(p: Params, scenario: str, strategy: str, out_dir, work_dir, shard: int, *,
+             progress: bool = True) -> dict:
+    """One shard of the protocol of a scenario and strategy: the repetitions of
+    :func:`shard_reps` x the target grid, in batches of ``protocol.batch`` episodes; each finished
+    repetition is kept in ``work_dir/shard<k>``, so an interrupted run resumes there with the same
+    result. Writes ``out_dir/shard<k>.npz`` (RESULT_KEYS, arrays (repetitions, n_targets), the
+    repetitions and the targets; :func:`load_results` stacks the shards) and returns the shard's
+    per-key means."""
+    cfg = p.ch11.protocol
+    out_dir, work_dir = Path(out_dir), Path(work_dir) / f"shard{shard}"
+    rep_ids = shard_reps(p, shard)
     predict = S.load_policy(p, scenario)
     pts = targets(p)
     n = len(pts)
@@ -169,8 +193,8 @@ def evaluate(p: Params, scenario: str, strategy: str, out_dir, work_dir, *, prog
     tag = hashlib.sha256(key.encode()).hexdigest()[:12]
     work_dir.mkdir(parents=True, exist_ok=True)
     reps = []
-    bar = tqdm(total=cfg.n_reps * n, desc=f"ch11 {scenario} {strategy}", disable=not progress, unit="ep")
-    for rep in range(cfg.n_reps):
+    bar = tqdm(total=len(rep_ids) * n, desc=f"ch11 {scenario} {strategy} shard {shard}", disable=not progress, unit="ep")
+    for rep in rep_ids:
         path = work_dir / f"rep{rep:03d}_{tag}.npz"
         if path.exists():
             with np.load(path) as z:
@@ -192,6 +216,33 @@ def evaluate(p: Params, scenario: str, strategy: str, out_dir, work_dir, *, prog
     bar.close()
     res = {k: np.stack([r[k] for r in reps]) for k in RESULT_KEYS}
     out_dir.mkdir(parents=True, exist_ok=True)
-    save_npz(out_dir / "results.npz", targets=pts, **res)
+    save_npz(shard_path(out_dir, shard), reps=np.asarray(rep_ids, dtype=np.int64), targets=pts, **res)
     shutil.rmtree(work_dir, ignore_errors=True)
     return {k: float(np.mean(v)) for k, v in res.items()}
+
+
+def load_results(p: Params, scenario: str, strategy: str) -> dict[str, np.ndarray]:
+    """Every shard of :func:`eval_dir` stacked in repetition order: RESULT_KEYS as arrays (n_reps,
+    n_targets) and the targets, what one unsharded run of the whole protocol gives."""
+    out_dir = eval_dir(p, scenario, strategy)
+    parts = []
+    for shard in p.ch11.protocol.shards:
+        path = shard_path(out_dir, shard)
+        member = f"ch11_eval@{scenario}-{strategy}-{shard}"
+        if not path.exists():
+            raise FileNotFoundError(f"{path} not found (made by {member})")
+        with np.load(path) as z:
+            missing = [k for k in (*RESULT_KEYS, "reps", "targets") if k not in z.files]
+            if missing:
+                raise ValueError(f"{path}: corrupt or stale, missing {missing} (rerun {member})")
+            part = {k: z[k] for k in z.files}
+        if list(part["reps"]) != list(shard_reps(p, shard)):
+            raise ValueError(f"{path}: holds repetitions {list(part['reps'])}, ch11.protocol asks for "
+                             f"{list(shard_reps(p, shard))} (stale; rerun {member})")
+        parts.append(part)
+    pts = parts[0]["targets"]
+    if any(not np.array_equal(q["targets"], pts) for q in parts[1:]):
+        raise ValueError(f"{out_dir}: the shards were run on different target grids (stale; rerun ch11_eval)")
+    out = {k: np.concatenate([q[k] for q in parts]) for k in RESULT_KEYS}
+    out["targets"] = pts
+    return out

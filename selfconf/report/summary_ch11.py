@@ -1,7 +1,7 @@
 """Chapter 11 results from the protocol runs and the single-episode studies.
 
-Per scenario and strategy (``<data_dir>/ch11/eval/<scenario>_<strategy>/results.npz``, arrays
-(n_reps, n_targets)): the means of i_f (11.1), i_t (11.2), the end-effector spread over the last
+Per scenario and strategy (``<data_dir>/ch11/eval/<scenario>_<strategy>/shard<k>.npz``, stacked
+into arrays (n_reps, n_targets)): the means of i_f (11.1), i_t (11.2), the end-effector spread over the last
 2 s (jitter), the share of steps under DRL, switches and plans per episode. Hybrid against
 end-to-end: the paired difference per target (both strategies meet the same scenes), with a 95%
 bootstrap interval over the targets. Welding and APF from ``<data_dir>/ch11/cases/``.
@@ -14,26 +14,11 @@ from pathlib import Path
 import numpy as np
 
 from selfconf.config import Params
-from selfconf.planning.protocol import RESULT_KEYS, STRATEGIES
+from selfconf.planning.protocol import RESULT_KEYS, STRATEGIES, load_results
 from selfconf.report.stats import stratified_bootstrap_ci
 
 #: Indices compared between the strategies (paired per target).
 PAIRED = ("i_f", "i_t", "jitter")
-
-
-def eval_path(p: Params, scenario: str, strategy: str) -> Path:
-    return Path(p.data_dir) / "ch11" / "eval" / f"{scenario}_{strategy}" / "results.npz"
-
-
-def load_eval(p: Params, scenario: str, strategy: str) -> dict[str, np.ndarray]:
-    path = eval_path(p, scenario, strategy)
-    if not path.exists():
-        raise FileNotFoundError(f"{path} not found (made by ch11_eval@{scenario}-{strategy})")
-    with np.load(path) as z:
-        missing = [k for k in (*RESULT_KEYS, "targets") if k not in z.files]
-        if missing:
-            raise ValueError(f"{path}: corrupt or stale, missing {missing}")
-        return {k: z[k] for k in z.files}
 
 
 def _interval(values: np.ndarray) -> dict:
@@ -87,7 +72,7 @@ def load_cases(p: Params) -> dict[str, dict[str, np.ndarray]]:
 
 def summary(p: Params) -> tuple[dict, dict, dict]:
     """(metrics for ``ch11.json``, the protocol runs, the single-episode studies)."""
-    runs = {sc: {s: load_eval(p, sc, s) for s in STRATEGIES} for sc in p.ch11.scenarios}
+    runs = {sc: {s: load_results(p, sc, s) for s in STRATEGIES} for sc in p.ch11.scenarios}
     cases = load_cases(p)
     c = p.ch11
     metrics = {
