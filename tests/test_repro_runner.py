@@ -163,13 +163,13 @@ def test_ctrl_c_stops_the_runs_with_one_line(project, backend):
     (project / "dvc.yaml").write_text(text)
     proc = subprocess.Popen([sys.executable, "pipeline/repro.py", "--jobs", "2", "--no-push", "--backend", backend], cwd=project, env=_env(),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
-    deadline = time.time() + 60
+    deadline = time.time() + 300  # hang guards only: a loaded 2-core machine needs minutes to plan and stop
     log = project / "data" / "logs" / "train_1.log"
     while time.time() < deadline and not (log.exists() and (backend == "local" or "[ray] attempt" in log.read_text())):
         time.sleep(0.2)
     time.sleep(1.0)
     os.killpg(proc.pid, signal.SIGINT)  # what Ctrl-C in a terminal sends to the foreground job
-    out, err = proc.communicate(timeout=60)
+    out, err = proc.communicate(timeout=300)
     assert proc.returncode == 130, (out, err)
     assert "Traceback" not in err
     lines = [l for l in err.splitlines() if l.startswith("interrupted:")]
