@@ -286,7 +286,7 @@ def describe(steps: list[Step], jobs: int, mode: str) -> str:
     lines = [f"{mode}: {len(steps)} stage(s), {runs} run(s), with {jobs} job(s); estimated {_fmt(known)}"
              + (f" plus {len(unknown)} stage(s) never timed here" if unknown else "")]
     for i, (s, t) in enumerate(zip(steps, total), 1):
-        what = f"{len(s.members)} runs in parallel" if s.parallel else "1 run"
+        what = f"{len(s.members)} runs in parallel" if s.parallel and len(s.members) > 1 else f"{len(s.members)} run"
         lines.append(f"  {i:>2}. {s.name:<28} {what:<22} ~{_fmt(t)}")
     lines.append(f"  logs: {LOG_DIR}/<stage>.log")
     return "\n".join(lines)
