@@ -11,11 +11,10 @@ or Algorithm 3 (``hybrid``), the repetitions split into ``shards`` contiguous bl
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from selfconf.config import load_params
 from selfconf.errors import run_main
-from selfconf.planning.protocol import STRATEGIES, eval_dir, evaluate, shard_reps
+from selfconf.planning.protocol import STRATEGIES, evaluate, shard_reps
 from selfconf.planning.scenarios import scenario
 
 
@@ -28,11 +27,11 @@ def main(argv=None):
     args = ap.parse_args(argv)
     p = load_params(args.params)
     scenario(p, args.scenario)  # a clear error for an unknown scenario
-    reps = shard_reps(p, args.shard)  # and for a shard not in ch11.protocol.shards
-    name = f"{args.scenario}_{args.strategy}"
-    out = eval_dir(p, args.scenario, args.strategy)
-    means = evaluate(p, args.scenario, args.strategy, out, Path(p.data_dir) / "ch11" / ".resume" / name, args.shard)
-    print(f"{name} shard {args.shard} (repetitions {reps.start}-{reps.stop - 1})",
+    if args.shard not in p.ch11.protocol.shards:
+        ap.error(f"--shard {args.shard} is not one of ch11.protocol.shards {list(p.ch11.protocol.shards)}")
+    reps = shard_reps(p, args.shard)
+    means = evaluate(p, args.scenario, args.strategy, args.shard)
+    print(f"{args.scenario}_{args.strategy} shard {args.shard} (repetitions {reps.start}-{reps.stop - 1})",
           " ".join(f"{k}={v:.4g}" for k, v in sorted(means.items())))
 
 

@@ -216,18 +216,17 @@ def _protocol_params(tmp_path, n_reps: int, shards) -> object:
 
 def test_protocol_shards_stack_to_the_unsharded_results(tmp_path):
     whole = _protocol_params(tmp_path / "whole", 3, [0])
-    protocol.evaluate(whole, "A", "hybrid", protocol.eval_dir(whole, "A", "hybrid"), tmp_path / "w0", 0, progress=False)
+    protocol.evaluate(whole, "A", "hybrid", 0, progress=False)
     ref = protocol.load_results(whole, "A", "hybrid")
     split = _protocol_params(tmp_path / "split", 3, [0, 1])
     assert [list(protocol.shard_reps(split, k)) for k in (0, 1)] == [[0], [1, 2]]
     for shard in (1, 0):  # any order, any worker
-        protocol.evaluate(split, "A", "hybrid", protocol.eval_dir(split, "A", "hybrid"), tmp_path / "w1", shard,
-                          progress=False)
+        protocol.evaluate(split, "A", "hybrid", shard, progress=False)
     got = protocol.load_results(split, "A", "hybrid")
     assert ref.keys() == got.keys() and ref["i_t"].shape == (3, 2)
     for k in ref:
         np.testing.assert_array_equal(got[k], ref[k], err_msg=k)
-    assert not (tmp_path / "w1").exists() or not any((tmp_path / "w1").iterdir())  # resume files gone
+    assert not any((tmp_path / "split" / "ch11" / ".resume" / "A_hybrid").iterdir())  # resume files gone
 
 
 def test_protocol_shards_cover_every_repetition_once_and_errors_name_the_member(tmp_path):

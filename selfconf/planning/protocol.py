@@ -175,16 +175,16 @@ def shard_path(out_dir, shard: int) -> Path:
     return Path(out_dir) / f"shard{shard}.npz"
 
 
-def evaluate(p: Params, scenario: str, strategy: str, out_dir, work_dir, shard: int, *,
-             progress: bool = True) -> dict:
+def evaluate(p: Params, scenario: str, strategy: str, shard: int, *, progress: bool = True) -> dict:
     """One shard of the protocol of a scenario and strategy: the repetitions of
     :func:`shard_reps` x the target grid, in batches of ``protocol.batch`` episodes; each finished
-    repetition is kept in ``work_dir/shard<k>``, so an interrupted run resumes there with the same
-    result. Writes ``out_dir/shard<k>.npz`` (RESULT_KEYS, arrays (repetitions, n_targets), the
-    repetitions and the targets; :func:`load_results` stacks the shards) and returns the shard's
-    per-key means."""
+    repetition is kept in ``<data_dir>/ch11/.resume/<scenario>_<strategy>/shard<k>``, so an
+    interrupted run resumes there with the same result. Writes ``shard<k>.npz`` in
+    :func:`eval_dir` (RESULT_KEYS, arrays (repetitions, n_targets), the repetitions and the
+    targets; :func:`load_results` stacks the shards) and returns the shard's per-key means."""
     cfg = p.ch11.protocol
-    out_dir, work_dir = Path(out_dir), Path(work_dir) / f"shard{shard}"
+    out_dir = eval_dir(p, scenario, strategy)
+    work_dir = Path(p.data_dir) / "ch11" / ".resume" / out_dir.name / f"shard{shard}"
     rep_ids = shard_reps(p, shard)
     predict = S.load_policy(p, scenario)
     pts = targets(p)
