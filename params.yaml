@@ -7,8 +7,8 @@ metrics_dir: metrics
 data_dir: data
 
 ch2:                       # Figs 2.9-2.11, Eqs (2.22)-(2.30)
-  cubic:   {q_i_deg: 0.0, q_f_deg: 30.0, t_f: 1.0}
-  quintic: {q_i_deg: 0.0, q_f_deg: 30.0, t_f: 1.0}
+  cubic:   {q_i_deg: 0.0, q_f_deg: 30.0, qd_i_deg: 0.0, qd_f_deg: 0.0, t_f: 1.0}
+  quintic: {q_i_deg: 0.0, q_f_deg: 30.0, qd_i_deg: 0.0, qd_f_deg: 0.0, qdd_i_deg: 0.0, qdd_f_deg: 0.0, t_f: 1.0}
   tvp:     {q_i_deg: 0.0, q_f_deg: 60.0, qd_c_deg: 66.0, t_f: 1.0}
   n_samples: 1001
 
@@ -44,6 +44,8 @@ ch5:
       mu: 0.05               # ours
       friction_model_error: 0.0
       switching: {P_up: 5.0, P_down: 5.0, T_dw: 2.0, sigma0: 2}
+      adrc: {omega_o_dec: 300.0, omega_o_cen: 300.0}   # ours
+      bumpless: true         # ours: torque-continuous switches (bumpless transfer)
     sim: {dt: 5.0e-4, t_end: 20.0, log_every: 4}
     reference_rad: 10.0
     q0: [0.0, 0.0]
@@ -67,6 +69,7 @@ ch5:
       friction_model_error: 0.05      # ours: the replica n_hat under-estimates friction by 5%
       switching: {P_up: 150.0, P_down: 0.08, T_dw: 2.0, sigma0: 1}
       adrc: {omega_o_dec: 300.0, omega_o_cen: 300.0}   # ours
+      bumpless: true                  # ours: torque-continuous switches (bumpless transfer)
     sim: {dt: 5.0e-5, t_end: 15.0, log_every: 20}
     cruise_factor: 1.5                # ours
     examples:
@@ -148,7 +151,7 @@ ch9:                       # Chapter 9: end-to-end collision avoidance with NAF 
     obstacle_contacts: false   # the sphere respondable (pushes the arm): D9.13
   env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 190.0,   # velocity_gain ours (< 1/physics_dt)
         action_bound: 1.0}   # qdot* within +-1 rad/s (speed_limits: each joint's maximum speed; per joint: a list); D9.11
-  naf:
+  naf: &ch9_naf             # anchor: ch12.naf inherits it (<<: *ch9_naf)
     learning_rate: 1.0e-3
     learning_rate_final: 1.0e-5   # linear decay of eta over the training (D9.15; null: constant)
     loss: mse                # Algorithm 2's squared TD error; smooth_l1: Huber (ours)
@@ -169,10 +172,10 @@ ch9:                       # Chapter 9: end-to-end collision avoidance with NAF 
     noise_sigma: 0.2         # ours
   eval: {n_sims: 30, checkpoint_every: 10, converged_after: 300, seed_offset: 10000}
   cases:
-    case1: {target: fixed,  obstacle: deterministic}
-    case2: {target: fixed,  obstacle: random}
-    case3: {target: random, obstacle: deterministic}
-    case4: {target: random, obstacle: random}
+    case1: {target: fixed,  obstacle: deterministic, random_init: false}
+    case2: {target: fixed,  obstacle: random, random_init: false}
+    case3: {target: random, obstacle: deterministic, random_init: false}
+    case4: {target: random, obstacle: random, random_init: false}
     case2_random_init: {target: fixed,  obstacle: random, random_init: true}
     case4_random_init: {target: random, obstacle: random, random_init: true}
 
@@ -197,9 +200,9 @@ ch10:                      # Chapter 10: transfer learning; training settings ar
   experience_buffer_size: 400000       # source 198,000 + own 198,000 transitions
   table_10_1: {source: case3, target: case4, modes: [model, experience, both]}
   cases:                   # Sec 10.2, Figure 10.1 (motions: see selfconf/envs/collision_avoidance.py)
-    case5: {target: conveyor, obstacle: random, target_speed: 0.15}
-    case6: {target: random, obstacle: random_plane, obstacle_area: [0.75, 1.3], obstacle_area_x: 0.8}
-    case7: {target: random, obstacle: random_3d, obstacle_area: [0.75, 1.3], obstacle_area_x: 0.8, obstacle_height: [1.05, 1.55]}
+    case5: {target: conveyor, obstacle: random, random_init: false, target_speed: 0.15}
+    case6: {target: random, obstacle: random_plane, random_init: false, obstacle_area: [0.75, 1.3], obstacle_area_x: 0.8}
+    case7: {target: random, obstacle: random_3d, random_init: false, obstacle_area: [0.75, 1.3], obstacle_area_x: 0.8, obstacle_height: [1.05, 1.55]}
   table_10_2:              # new case <- source case of Chapter 9 (Sec 10.2)
     - {case: case5, source: case3}
     - {case: case6, source: case2}
@@ -212,8 +215,8 @@ ch11:                      # Chapter 11: the hybrid dual-mode planner (Algorithm
   hold_steps: 2            # ours: control steps a mode is kept after a switch ("a short transient")
   policy_seed: 0           # training seed of the deployed policies (Chapter 10 runs, Case C)
   scenarios:               # Sec 11.4: scene (a ch10 case) and policy
-    A: {case: case6, policy: case6_from_case2_experience}
-    B: {case: case7, policy: case7_from_case2_experience}
+    A: {case: case6, policy: case6_from_case2_experience, two_obstacles: false}
+    B: {case: case7, policy: case7_from_case2_experience, two_obstacles: false}
     C: {case: case6, policy: ch11, two_obstacles: true}
   obstacle2: {half_size: [0.15, 0.15, 0.15], height: 1.75, motion: random_plane, x: 0.8, path_length: 1.3}
   planner: {time_limit: 2.0, range: 0.0, resolution: 0.005, simplify: true, speed_scale: 0.25, accel_per_s: 2.0,
@@ -232,7 +235,8 @@ ch13:                      # Chapter 13: the Epson VT6 (Table 13.1) and the repl
   resume_every: 50
   case: case6              # the VT6 task: Case 6's random target and planar obstacle, scaled to the VT6 (ours)
   epsilon: 0.10            # ours: Sec 11.4's 0.16 m scaled with the VT6 scene (x0.63); planner and hold-off: ch11
-  weld: {n_points: 8, radius: 0.08, tolerance: 0.03, n_steps: 900, n_runs: 1, seed_offset: 31000}
+  weld: {n_points: 8, radius: 0.08, tolerance: 0.03, n_steps: 900, n_runs: 1, seed_offset: 31000,
+         obstacle2_motion: deterministic}   # ours, as ch11.weld
   bridge: {host: 127.0.0.1, port: 0, clock: external, stream_every: 1, latency_steps: 0, speed: 50.0, accel: 50.0, settle_s: 10.0}
   replay: {virtual_topic: /virtual/joint_states, real_topic: /real/joint_states, real_bag: "",
            real_joint_names: [],   # the recording's names of J1..J6 in order; []: j1..j6 or by number (joint_1..joint_6)
@@ -245,7 +249,9 @@ ch12:                      # Chapter 12: UR5 teleoperation, NAF (Table 12.1) aga
   reward: {c1: 1000.0, c2: 200.0, c3: 60.0, delta: 0.1, p: 8.0, d_ref: 0.1, k_r: 2.0}   # Table 12.1 (k_r: Eq 9.10)
   env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 190.0,     # Table 12.1, Sec 12.2.1
         action_bound: 1.0}   # qdot* within +-1 rad/s, as ch9.env (D9.11); the MPC keeps the UR5's speed limits
-  naf: {buffer_size: 252000, learning_rate_final: 1.0e-5}   # a whole training (700 x 360); eta's decay as ch9.naf (D9.15); the rest the defaults of Table 9.1
+  naf:                     # ch9.naf (Table 9.1, eta's decay D9.15) but for the replay capacity
+    <<: *ch9_naf
+    buffer_size: 252000    # a whole training (700 x 360)
   scene:                   # ours (Figures 12.1-12.2 give no sizes): robot frame, z up, operator at +y
     pedestal_height: 0.25
     table_size: [1.6, 1.2]
@@ -253,17 +259,35 @@ ch12:                      # Chapter 12: UR5 teleoperation, NAF (Table 12.1) aga
     box_centre: [0.0, 0.42]
     box_size: [0.20, 0.16, 0.30]
   operator:                # the generated operator data set (selfconf/teleop/operator.py)
-    topic: /arm_tracker/hand
+    topic: /arm_tracker/hand   # geometry_msgs/PointStamped in the bags (ours)
+    frame_id: base         # header.frame_id: the robot frame O-xyz
+    rate_hz: 20.0          # one point per control step (50 ms)
     bounds: [[-0.57, 0.53], [-0.15, 0.60], [-0.23, 0.72]]   # Sec 12.3
     idle_s: 5.0            # Sec 12.3
     train_points: 447500   # Sec 12.3
+    train_recordings: 250  # ours: recordings the training set is split into
     n_test: 500            # Sec 12.3.1
     test_steps: 800        # Sec 12.3.1: 40 s
     n_experiments: 25      # Table 12.2
     n_fast: 25             # Set 2 (ours: as many as Set 1)
     fast_factor: 2.0       # ours: Set 2's reference is about twice as fast
+    sweep_s: [2.5, 4.5]    # ours: duration of one left-right sweep, s
+    tremor_m: 0.002        # ours: RMS of the hand tremor, m
+    tremor_hz: [8.0, 12.0] # ours: physiological tremor band
     seed: 1212
-  mpc: {horizon: 20, qpsol: qpoases, sqp_iterations: 3, speed_window: 3}   # Sec 12.4 (N = 20); the rest ours
+  mpc:                     # Sec 12.4 (N = 20); the rest ours
+    horizon: 20
+    spheres:               # (12.5d): link, offset x, y, z in its frame, radius (m); cover ur5.CAPSULES
+      - [0, 0.0, 0.0, 0.02, 0.135]            # shoulder
+      - [1, -0.0829, 0.0, 0.13585, 0.143]     # upper arm
+      - [1, -0.3421, 0.0, 0.13585, 0.143]
+      - [2, -0.0798, 0.0, 0.01615, 0.1249]    # forearm
+      - [2, -0.31245, 0.0, 0.01615, 0.1249]
+      - [3, 0.0, -0.047325, 0.054575, 0.1173] # wrist 1 and 2
+      - [5, 0.0, 0.0, 0.04115, 0.0812]        # wrist 3
+    qpsol: qpoases
+    sqp_iterations: 3
+    speed_window: 3
   eval: {n_test: 500, first_steps: 360, batch: 100, experiment_seed: 0}
 
 report:

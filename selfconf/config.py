@@ -4,6 +4,12 @@ Only ``pipeline/`` reads ``params.yaml``; the library takes these objects. Every
 source in the thesis (table or equation) or says that it is a modelling choice of ours (then it is
 listed in the Deviations section of ``thesis_tables.md``).
 
+The models hold no values: every key is written in ``params.yaml`` (a missing one is an error
+naming it; ``tests/test_config.py`` fails on a code default), so a value has one home. The only
+keys a file may leave out are :class:`TaskCfg`'s that its target or obstacle motion does not use.
+Where one chapter takes another's settings, ``params.yaml`` says so with a YAML anchor and merge
+key (``ch12.naf: {<<: *ch9_naf, ...}``).
+
 A bad file stops with one :class:`ConfigError` that names every offending key path and what is
 allowed, before any stage writes output::
 
@@ -60,27 +66,27 @@ def step_count(duration: float, dt: float, duration_key: str, dt_key: str) -> in
 class CubicCfg(Strict):
     """Cubic point-to-point, Eqs (2.22)-(2.23); Fig 2.9 uses 0 -> 30 deg in 1 s."""
 
-    q_i_deg: float = 0.0
-    q_f_deg: float = 30.0
-    qd_i_deg: float = 0.0
-    qd_f_deg: float = 0.0
-    t_f: PosFloat = 1.0
+    q_i_deg: float
+    q_f_deg: float
+    qd_i_deg: float
+    qd_f_deg: float
+    t_f: PosFloat
 
 
 class QuinticCfg(CubicCfg):
     """Quintic point-to-point, Eqs (2.24)-(2.25); Fig 2.10."""
 
-    qdd_i_deg: float = 0.0
-    qdd_f_deg: float = 0.0
+    qdd_i_deg: float
+    qdd_f_deg: float
 
 
 class TVPCfg(Strict):
     """Trapezoidal velocity profile, Eqs (2.26)-(2.29); Fig 2.11 uses 0 -> 60 deg, 66 deg/s, 1 s."""
 
-    q_i_deg: float = 0.0
-    q_f_deg: float = 60.0
-    qd_c_deg: PosFloat = 66.0
-    t_f: PosFloat = 1.0
+    q_i_deg: float
+    q_f_deg: float
+    qd_c_deg: PosFloat
+    t_f: PosFloat
 
     @model_validator(mode="after")
     def _cruise_bound(self) -> "TVPCfg":
@@ -95,10 +101,10 @@ class TVPCfg(Strict):
 
 
 class Ch2Cfg(Strict):
-    cubic: CubicCfg = CubicCfg()
-    quintic: QuinticCfg = QuinticCfg()
-    tvp: TVPCfg = TVPCfg()
-    n_samples: Annotated[int, Field(ge=2)] = 1001
+    cubic: CubicCfg
+    quintic: QuinticCfg
+    tvp: TVPCfg
+    n_samples: Annotated[int, Field(ge=2)]
 
 
 # --------------------------------------------------------------------------------------------
@@ -107,13 +113,13 @@ class Ch2Cfg(Strict):
 class SMCExampleCfg(Strict):
     """Relay SMC on the perturbed double integrator, Eqs (5.2)-(5.6)."""
 
-    c1_values: list[PosFloat] = [1.0, 10.0]
-    K: PosFloat = 1.0
-    x0: tuple[float, float] = (1.0, 0.0)
-    eta_amplitude: NonNegFloat = 0.0
-    eta_frequency_hz: NonNegFloat = 0.0
-    dt: PosFloat = 1e-4
-    t_end: PosFloat = 10.0
+    c1_values: list[PosFloat]
+    K: PosFloat
+    x0: tuple[float, float]
+    eta_amplitude: NonNegFloat
+    eta_frequency_hz: NonNegFloat
+    dt: PosFloat
+    t_end: PosFloat
 
     @model_validator(mode="after")
     def _relay_dominates(self) -> "SMCExampleCfg":
@@ -135,18 +141,18 @@ class VGAArmCfg(Strict):
     with k_r(0) = ``k_r_start`` and rising at t = 0 (Sec 5.5.1; period and direction are ours).
     """
 
-    a: list[PosFloat] = [1.0, 1.0]
-    l: list[PosFloat] = [0.5, 0.5]
-    m_l: list[PosFloat] = [50.0, 50.0]
-    I_l: list[PosFloat] = [10.0, 10.0]
-    J_m: list[NonNegFloat] = [0.01, 0.01]
-    F_v: list[NonNegFloat] = [0.0, 0.0]
-    F_s: list[NonNegFloat] = [0.0, 0.0]
-    k_r_nominal: PosFloat = 100.0
-    k_r_min: PosFloat = 1.0
-    k_r_start: PosFloat = 50.0
-    k_r_period: PosFloat = 10.0
-    gravity: NonNegFloat = 9.81
+    a: list[PosFloat]
+    l: list[PosFloat]
+    m_l: list[PosFloat]
+    I_l: list[PosFloat]
+    J_m: list[NonNegFloat]
+    F_v: list[NonNegFloat]
+    F_s: list[NonNegFloat]
+    k_r_nominal: PosFloat
+    k_r_min: PosFloat
+    k_r_start: PosFloat
+    k_r_period: PosFloat
+    gravity: NonNegFloat
 
     @model_validator(mode="after")
     def _check(self) -> "VGAArmCfg":
@@ -166,18 +172,17 @@ class ComauPlanarCfg(Strict):
     k_r^2 J_m, Eqs 5.13-5.15) are not given by the thesis: plausible values of ours (Deviations).
     """
 
-    gamma: list[float] = [0.2973, 10.066, 87.9151, 57.0347, 9.2148, 0.3163,
-                          190.4790, 66.3430, 20.9745, 14.7050, 4.6565, 8.2911]
-    l: list[PosFloat] = [0.65, 0.6576, 0.34]
-    J_m: list[NonNegFloat] = [1e-3, 1e-3, 1e-4]
-    k_r: list[PosFloat] = [100.0, 100.0, 50.0]
-    gravity: NonNegFloat = 9.81
+    gamma: list[float]
+    l: list[PosFloat]
+    J_m: list[NonNegFloat]
+    k_r: list[PosFloat]
+    gravity: NonNegFloat
     #: (A.5) prints g_1 = gamma_4 sin q_1 + g (gamma_5 ... + gamma_6 ...): the gamma_4 term has no g.
     #: False keeps (A.5) as printed; True multiplies it by ``gravity`` (dimensionally consistent).
-    gravity_on_gamma4: bool = False
+    gravity_on_gamma4: bool
     #: Direction of q = 0. (A.5) as printed is the gravity torque of an arm hanging at q = 0; for an
-    #: upright zero pose (the default) the same terms change sign, g = -(A.5).
-    zero_pose: Literal["upright", "hanging"] = "upright"
+    #: upright zero pose (params.yaml's choice) the same terms change sign, g = -(A.5).
+    zero_pose: Literal["upright", "hanging"]
 
     @model_validator(mode="after")
     def _check(self) -> "ComauPlanarCfg":
@@ -215,16 +220,16 @@ class SwitchingCfg(Strict):
 
     P_up: PosFloat
     P_down: PosFloat
-    T_dw: PosFloat = 2.0
-    sigma0: Literal[1, 2] = 1
+    T_dw: PosFloat
+    sigma0: Literal[1, 2]
 
 
 class ADRCCfg(Strict):
     """Linear ESO-based ADRC (Sec 5.6, [60]): observer bandwidth per structure (rad/s); ESO gains
     beta = (3 w, 3 w^2, w^3). Values are ours (the thesis gives none)."""
 
-    omega_o_dec: PosFloat = 300.0
-    omega_o_cen: PosFloat = 300.0
+    omega_o_dec: PosFloat
+    omega_o_cen: PosFloat
 
 
 class ControllerCfg(Strict):
@@ -234,19 +239,19 @@ class ControllerCfg(Strict):
     cen: StructureGains
     #: Domain of the decentralized discontinuous action u_11: "acceleration" as in (5.17)-(5.18), or
     #: "torque" (the Comau adaptation of Sec 5.5.2, where J_1 is compared with P_tau in N m).
-    dec_domain: Literal["acceleration", "torque"] = "acceleration"
+    dec_domain: Literal["acceleration", "torque"]
     #: Sliding variable s = S x = lambda e + e_dot (5.39); lambda is ours.
     S_lambda: list[PosFloat]
     #: Time constant mu of the equivalent-control filter (5.49), seconds (ours).
     mu: PosFloat
     #: Relative error of the centralized model's friction replica: n_hat != n (5.26) (ours).
-    friction_model_error: Annotated[float, Field(ge=0, le=1)] = 0.0
+    friction_model_error: Annotated[float, Field(ge=0, le=1)]
     switching: SwitchingCfg
-    adrc: ADRCCfg = ADRCCfg()
+    adrc: ADRCCfg
     #: On a switch the entering structure starts with Sigma = 0 and, if True, an estimate chosen so
     #: that the torque is continuous (bumpless transfer, ours); if False, with a zero estimate, as at
     #: t = 0 (the torque then jumps: the peaks of Fig 6.6).
-    bumpless: bool = True
+    bumpless: bool
 
     @model_validator(mode="after")
     def _lengths(self) -> "ControllerCfg":
@@ -260,7 +265,7 @@ class SimCfg(Strict):
     dt: PosFloat
     t_end: PosFloat
     #: Keep every n-th sample in the stored logs (RMS values always use every step).
-    log_every: PosInt = 1
+    log_every: PosInt
 
     @model_validator(mode="after")
     def _steps(self) -> "SimCfg":
@@ -273,51 +278,51 @@ class SimCfg(Strict):
 class VGACaseCfg(Strict):
     """Case study 1 (Sec 5.5.1): constant reference of 10 rad from q(0) = 0, step 5e-4 s."""
 
-    robot: VGAArmCfg = VGAArmCfg()
+    robot: VGAArmCfg
     control: ControllerCfg
     sim: SimCfg
-    reference_rad: float = 10.0
-    q0: list[float] = [0.0, 0.0]
+    reference_rad: float
+    q0: list[float]
 
 
 class ComauExampleCfg(Strict):
     """One pick-and-place example (Sec 5.5.2): TVP from ``q_start_deg`` to ``q_goal_deg`` until
     ``t_inversion``, then back; robot starts at ``q0_deg``."""
 
-    q0_deg: list[float] = [12.0, 0.0, 90.0]
-    q_start_deg: list[float] = [0.0, 0.0, 90.0]
-    q_goal_deg: list[float] = [90.0, 90.0, 0.0]
+    q0_deg: list[float]
+    q_start_deg: list[float]
+    q_goal_deg: list[float]
     t_inversion: PosFloat
 
 
 class ProfilesCfg(Strict):
     """Table 5.5: ten out-and-back TVP references, one per q_ddot_max of the table (rad/s^2)."""
 
-    qdd_max: list[PosFloat] = [0.0475, 0.0845, 0.19, 0.601, 0.76, 1.35, 3.04, 5.41, 12.2, 48.7]
+    qdd_max: list[PosFloat]
 
 
 class SensitivityCfg(Strict):
     """Scales applied to the unknown rotor inertias J_m (Comau) to show how Table 5.4 moves."""
 
-    J_m_scale: list[PosFloat] = [0.5, 2.0]
+    J_m_scale: list[PosFloat]
 
 
 class ComauCaseCfg(Strict):
     """Case study 2 (Sec 5.5.2): Comau Smart3-S2, step 5e-5 s, Table 5.3 gains."""
 
-    robot: ComauPlanarCfg = ComauPlanarCfg()
+    robot: ComauPlanarCfg
     control: ControllerCfg
     sim: SimCfg
     #: TVP cruise velocity as a fraction of the (2.27) interval: qd_c = cruise_factor |dq| / t_f,
     #: with 1 < cruise_factor <= 2 (ours: the thesis gives no cruise velocities).
-    cruise_factor: Annotated[float, Field(gt=1.0, le=2.0)] = 1.5
+    cruise_factor: Annotated[float, Field(gt=1.0, le=2.0)]
     examples: dict[str, ComauExampleCfg]
-    profiles: ProfilesCfg = ProfilesCfg()
-    sensitivity: SensitivityCfg = SensitivityCfg()
+    profiles: ProfilesCfg
+    sensitivity: SensitivityCfg
 
 
 class Ch5Cfg(Strict):
-    smc: SMCExampleCfg = SMCExampleCfg()
+    smc: SMCExampleCfg
     vga: VGACaseCfg
     comau: ComauCaseCfg
 
@@ -334,43 +339,51 @@ class Ch5Cfg(Strict):
 # Chapter 9: end-to-end collision avoidance with NAF (Sec 9.2-9.4, Table 9.1)
 # --------------------------------------------------------------------------------------------
 class RewardCfg(Strict):
-    """Reward (9.6)-(9.10); every default is Table 9.1."""
+    """Reward (9.6)-(9.10); Table 9.1's values are in params.yaml (ch9.reward)."""
 
-    c1: NonNegFloat = 1000.0  #: weight of the tracking term R_T (9.7)
-    c2: NonNegFloat = 200.0  #: weight of the action term R_A = ||qdot*||^2 (9.8)
-    c3: PosFloat = 60.0  #: weight of the obstacle term R_O (9.10)
-    delta: PosFloat = 0.1  #: Huber threshold of (9.7), m
-    p: PosFloat = 8.0  #: decay exponent of (9.9)
-    d_ref: PosFloat = 0.2  #: reference distance of (9.9), m
-    k_r: NonNegFloat = 2.0  #: minimum proportion R_O / R_T of (9.10)
+    c1: NonNegFloat  #: weight of the tracking term R_T (9.7)
+    c2: NonNegFloat  #: weight of the action term R_A = ||qdot*||^2 (9.8)
+    c3: PosFloat  #: weight of the obstacle term R_O (9.10)
+    delta: PosFloat  #: Huber threshold of (9.7), m
+    p: PosFloat  #: decay exponent of (9.9)
+    d_ref: PosFloat  #: reference distance of (9.9), m
+    k_r: NonNegFloat  #: minimum proportion R_O / R_T of (9.10)
 
 
 class ObstacleMotionCfg(Strict):
     """Random obstacle motion of Cases 2 and 4 (Sec 9.4: 'can change direction at any time or
     stop for an interval of time'). The rates are ours."""
 
-    p_reverse: Annotated[float, Field(ge=0, le=1)] = 0.02  #: per control step
-    p_stop: Annotated[float, Field(ge=0, le=1)] = 0.01  #: per control step, while moving
-    stop_steps: tuple[PosInt, PosInt] = (5, 30)  #: uniform stop length, control steps
+    p_reverse: Annotated[float, Field(ge=0, le=1)]  #: per control step
+    p_stop: Annotated[float, Field(ge=0, le=1)]  #: per control step, while moving
+    stop_steps: tuple[PosInt, PosInt]  #: uniform stop length, control steps
 
 
 class SceneCfg(Strict):
     """The scene of Sec 9.3 (Figure 9.3). Sizes are the thesis'; placements are ours."""
 
-    line_width: PosFloat = 2.25  #: production line extent along y, m
-    line_depth: PosFloat = 0.4  #: production line extent along x, m
-    line_height: PosFloat = 0.875  #: production line height above the floor, m
-    line_x: PosFloat = 0.95  #: line centre, distance from the robot base along x, m (ours)
-    target_distance: PosFloat = 0.6  #: fixed target: distance from the home end-effector, m
-    obstacle_radius: PosFloat = 0.25  #: m
-    obstacle_speed: PosFloat = 0.2  #: m/s
-    path_length: PosFloat = 2.25  #: obstacle path along y, m
-    path_x: PosFloat = 0.55  #: obstacle path, distance from the base along x, m (ours)
-    path_z: PosFloat = 1.05  #: obstacle path height, m (ours)
-    obstacle_motion: ObstacleMotionCfg = ObstacleMotionCfg()
+    line_width: PosFloat  #: production line extent along y, m
+    line_depth: PosFloat  #: production line extent along x, m
+    line_height: PosFloat  #: production line height above the floor, m
+    line_x: PosFloat  #: line centre, distance from the robot base along x, m (ours)
+    target_distance: PosFloat  #: fixed target: distance from the home end-effector, m
+    obstacle_radius: PosFloat  #: m
+    obstacle_speed: PosFloat  #: m/s
+    path_length: PosFloat  #: obstacle path along y, m
+    path_x: PosFloat  #: obstacle path, distance from the base along x, m (ours)
+    path_z: PosFloat  #: obstacle path height, m (ours)
+    obstacle_motion: ObstacleMotionCfg
     #: The sphere collidable by the arm (V-Rep's "respondable", Sec 9.3): MuJoCo contacts between
     #: the obstacle and the arm's links, so the kinematic sphere pushes the arm (ours: D9.12).
-    obstacle_contacts: bool = False
+    obstacle_contacts: bool
+
+
+#: The TaskCfg keys each target or obstacle motion reads (the others leave them unset).
+TASK_KEYS_FOR = {
+    "conveyor": ("target_speed",),
+    "random_plane": ("obstacle_area", "obstacle_area_x"),
+    "random_3d": ("obstacle_area", "obstacle_area_x", "obstacle_height"),
+}
 
 
 class TaskCfg(Strict):
@@ -384,16 +397,26 @@ class TaskCfg(Strict):
 
     target: Literal["fixed", "random", "conveyor"]
     obstacle: Literal["deterministic", "random", "random_plane", "random_3d"]
-    random_init: bool = False  #: q0 uniform over the joint ranges (Sec 9.4, 'Random initial configuration')
-    target_speed: PosFloat = 0.15  #: m/s, conveyor target (Sec 10.2, Case 5)
-    obstacle_area: tuple[PosFloat, PosFloat] = (0.75, 1.3)  #: m, x and y extents (Sec 10.2: 1.3 m x 0.75 m)
-    obstacle_area_x: PosFloat = 0.8  #: m, centre of the area along x (ours: overlaps the line)
-    obstacle_height: tuple[PosFloat, PosFloat] = (1.05, 1.55)  #: m, random_3d height range (ours)
+    random_init: bool  #: q0 uniform over the joint ranges (Sec 9.4, 'Random initial configuration')
+    #: The keys below apply to some motions only (:data:`TASK_KEYS_FOR`): a case writes exactly the
+    #: ones its target and obstacle use; the others stay unset (None).
+    target_speed: PosFloat | None = None  #: m/s, conveyor target (Sec 10.2, Case 5)
+    obstacle_area: tuple[PosFloat, PosFloat] | None = None  #: m, x and y extents (Sec 10.2: 1.3 m x 0.75 m)
+    obstacle_area_x: PosFloat | None = None  #: m, centre of the area along x (ours: overlaps the line)
+    obstacle_height: tuple[PosFloat, PosFloat] | None = None  #: m, random_3d height range (ours)
 
     @model_validator(mode="after")
-    def _heights(self) -> "TaskCfg":
-        lo, hi = self.obstacle_height
-        if not lo < hi:
+    def _applicable(self) -> "TaskCfg":
+        wanted = set(TASK_KEYS_FOR.get(self.target, ())) | set(TASK_KEYS_FOR.get(self.obstacle, ()))
+        for key in ("target_speed", "obstacle_area", "obstacle_area_x", "obstacle_height"):
+            given = getattr(self, key) is not None
+            if key in wanted and not given:
+                raise ValueError(f"{key} is needed by target={self.target!r} / obstacle={self.obstacle!r}")
+            if given and key not in wanted:
+                users = sorted(m for m, keys in TASK_KEYS_FOR.items() if key in keys)
+                raise ValueError(f"{key} applies only to {' or '.join(users)} (this case: target={self.target!r}, "
+                                 f"obstacle={self.obstacle!r}); remove it")
+        if self.obstacle_height is not None and not self.obstacle_height[0] < self.obstacle_height[1]:
             raise ValueError(f"obstacle_height must be (low, high), got {self.obstacle_height}")
         return self
 
@@ -401,18 +424,18 @@ class TaskCfg(Strict):
 class EnvCfg(Strict):
     """Timing of the episode (Table 9.1) and of the physics (Sec 9.3.1)."""
 
-    n_steps: PosInt = 360  #: control steps per episode
-    control_dt: PosFloat = 0.05  #: s
-    physics_dt: PosFloat = 0.005  #: s (200 Hz)
+    n_steps: PosInt  #: control steps per episode
+    control_dt: PosFloat  #: s
+    physics_dt: PosFloat  #: s (200 Hz)
     #: Low-level velocity loop bandwidth, 1/s (ours: 'near-perfect tracking', Sec 9.2.2): the gain of
     #: joint i is velocity_gain * M_ii(q), rescheduled every control step. Must satisfy
     #: velocity_gain * physics_dt < 1, else a torque-saturated physics step overshoots the
     #: reference and the loop chatters between the torque limits.
-    velocity_gain: PosFloat = 190.0
+    velocity_gain: PosFloat
     #: Bound on the action qdot* (9.5), rad/s: ``speed_limits`` (each joint's maximum speed), one
     #: value for every joint, or one per joint; a joint's bound is never above its speed limit. The
     #: policy's tanh output spans [-bound, bound] (the thesis gives no bound on qdot*: D9.11).
-    action_bound: Literal["speed_limits"] | PosFloat | tuple[PosFloat, ...] = "speed_limits"
+    action_bound: Literal["speed_limits"] | PosFloat | tuple[PosFloat, ...]
 
     @model_validator(mode="after")
     def _substeps(self) -> "EnvCfg":
@@ -429,50 +452,50 @@ class EnvCfg(Strict):
 class NAFCfg(Strict):
     """NAF hyperparameters (Algorithm 2, Table 9.1; the network and batch are ours)."""
 
-    learning_rate: PosFloat = 1.0e-3  #: eta, Table 9.1
+    learning_rate: PosFloat  #: eta, Table 9.1
     #: eta at the end of a training, reached linearly from ``learning_rate`` (ours; None: constant,
     #: as Table 9.1)
-    learning_rate_final: PosFloat | None = None
+    learning_rate_final: PosFloat | None
     #: the TD loss of Algorithm 2: "mse" (its squared error) or "smooth_l1" (Huber, ours)
-    loss: Literal["mse", "smooth_l1"] = "mse"
-    gamma: Annotated[float, Field(gt=0, lt=1)] = 0.99  #: Table 9.1
-    tau: Annotated[float, Field(gt=0, le=1)] = 1.0e-3  #: Table 9.1
-    net_arch: tuple[PosInt, ...] = (128, 128)
+    loss: Literal["mse", "smooth_l1"]
+    gamma: Annotated[float, Field(gt=0, lt=1)]  #: Table 9.1
+    tau: Annotated[float, Field(gt=0, le=1)]  #: Table 9.1
+    net_arch: tuple[PosInt, ...]
     #: one trunk of ``net_arch`` for V, mu and L (ours), or one each (theta^V, theta^mu, theta^P of
     #: Algorithm 2, Eq 3.20's "dedicated neural network")
-    shared_trunk: bool = True
-    batch_size: PosInt = 128
-    buffer_size: PosInt = 200_000  #: holds a whole training (550 x 360 = 198,000 transitions)
-    learning_starts: Annotated[int, Field(ge=0)] = 1000
-    gradient_steps: PosInt = 1  #: per environment step
-    max_grad_norm: PosFloat = 10.0
-    reward_scale: PosFloat = 1.0e-4  #: rewards of (9.6) are O(1e3-1e4) per step (ours)
-    normalize_input: bool = True  #: 'normalize the mini batch', Algorithm 2
-    noise_scale: NonNegFloat = 1.0  #: Table 9.1
-    noise_decay: Annotated[float, Field(ge=0, lt=1)] = 0.01  #: per episode, Table 9.1
-    noise_theta: PosFloat = 0.15  #: OU mean reversion (ours)
-    noise_sigma: PosFloat = 0.2  #: OU diffusion, in the scaled action space (ours)
+    shared_trunk: bool
+    batch_size: PosInt
+    buffer_size: PosInt  #: holds a whole training (550 x 360 = 198,000 transitions)
+    learning_starts: Annotated[int, Field(ge=0)]
+    gradient_steps: PosInt  #: per environment step
+    max_grad_norm: PosFloat
+    reward_scale: PosFloat  #: rewards of (9.6) are O(1e3-1e4) per step (ours)
+    normalize_input: bool  #: 'normalize the mini batch', Algorithm 2
+    noise_scale: NonNegFloat  #: Table 9.1
+    noise_decay: Annotated[float, Field(ge=0, lt=1)]  #: per episode, Table 9.1
+    noise_theta: PosFloat  #: OU mean reversion (ours)
+    noise_sigma: PosFloat  #: OU diffusion, in the scaled action space (ours)
 
 
 class EvalCfg(Strict):
     """Tests of a trained policy (Sec 9.4.1, Figure 9.8)."""
 
-    n_sims: PosInt = 30  #: test simulations per case
-    checkpoint_every: PosInt = 10  #: episodes between the Figure 9.8 checkpoints (Case 4)
-    converged_after: Annotated[int, Field(ge=0)] = 300  #: Table 9.2 'mean after 300 episodes'
-    seed_offset: Annotated[int, Field(ge=0)] = 10_000  #: test seeds never overlap training seeds
+    n_sims: PosInt  #: test simulations per case
+    checkpoint_every: PosInt  #: episodes between the Figure 9.8 checkpoints (Case 4)
+    converged_after: Annotated[int, Field(ge=0)]  #: Table 9.2 'mean after 300 episodes'
+    seed_offset: Annotated[int, Field(ge=0)]  #: test seeds never overlap training seeds
 
 
 class Ch9Cfg(Strict):
-    episodes: PosInt = 550  #: Sec 9.4
-    seeds: tuple[Annotated[int, Field(ge=0)], ...] = (0, 1, 2)
-    checkpoint_case: str = "case4"  #: the case tested every ``eval.checkpoint_every`` episodes
-    resume_every: PosInt = 50  #: episodes between resume states of a training (ours)
-    reward: RewardCfg = RewardCfg()
-    scene: SceneCfg = SceneCfg()
-    env: EnvCfg = EnvCfg()
-    naf: NAFCfg = NAFCfg()
-    eval: EvalCfg = EvalCfg()
+    episodes: PosInt  #: Sec 9.4
+    seeds: tuple[Annotated[int, Field(ge=0)], ...]
+    checkpoint_case: str  #: the case tested every ``eval.checkpoint_every`` episodes
+    resume_every: PosInt  #: episodes between resume states of a training (ours)
+    reward: RewardCfg
+    scene: SceneCfg
+    env: EnvCfg
+    naf: NAFCfg
+    eval: EvalCfg
     cases: dict[str, TaskCfg]
 
     @model_validator(mode="after")
@@ -541,7 +564,7 @@ class TransferCfg(Strict):
 
     source: str
     target: str
-    modes: tuple[Literal["model", "experience", "both"], ...] = ("model", "experience", "both")
+    modes: tuple[Literal["model", "experience", "both"], ...]
 
 
 class ScalabilityRunCfg(Strict):
@@ -556,27 +579,23 @@ class Ch10Cfg(Strict):
     """Chapter 10: the Chapter 9 training (``ch9``: episodes, env, reward, NAF) started from a
     source run's model, experience or both. Ex-novo runs are Chapter 9's own."""
 
-    seeds: tuple[Annotated[int, Field(ge=0)], ...] = (0, 1, 2)
+    seeds: tuple[Annotated[int, Field(ge=0)], ...]
     #: Eqs (10.1)-(10.2): means over training episodes window[0]..window[1] (1-based, inclusive).
-    window: tuple[PosInt, PosInt] = (250, 550)
+    window: tuple[PosInt, PosInt]
     #: SB3's learn() restarts its step counter: the uniform-random warm-up after a transfer (ours: none,
     #: the transferred model acts and the transferred buffer is sampled from the first step).
-    learning_starts_after_transfer: Annotated[int, Field(ge=0)] = 0
+    learning_starts_after_transfer: Annotated[int, Field(ge=0)]
     #: Replay capacity with experience transfer: the source's 198,000 transitions plus the new 198,000.
-    experience_buffer_size: PosInt = 400_000
-    table_10_1: TransferCfg = TransferCfg(source="case3", target="case4")
+    experience_buffer_size: PosInt
+    table_10_1: TransferCfg
     #: The scenarios of Sec 10.2 (Figure 10.1), trained like Chapter 9's cases.
-    cases: dict[str, TaskCfg] = {
-        "case5": TaskCfg(target="conveyor", obstacle="random"),
-        "case6": TaskCfg(target="random", obstacle="random_plane"),
-        "case7": TaskCfg(target="random", obstacle="random_3d"),
-    }
+    cases: dict[str, TaskCfg]
     #: Table 10.2: each new case with the Chapter 9 case it is transferred from.
-    table_10_2: tuple[ScalabilityRunCfg, ...] = ()
-    table_10_2_modes: tuple[Literal["model", "experience", "both"], ...] = ("model", "experience")
+    table_10_2: tuple[ScalabilityRunCfg, ...]
+    table_10_2_modes: tuple[Literal["model", "experience", "both"], ...]
     #: Seeds of Table 10.2's runs (ours: the thesis reports one run per case; each seed here costs
     #: 9 trainings of 550 episodes, so this may be a subset of ``seeds``).
-    table_10_2_seeds: tuple[Annotated[int, Field(ge=0)], ...] = (0, 1)
+    table_10_2_seeds: tuple[Annotated[int, Field(ge=0)], ...]
 
     @model_validator(mode="after")
     def _check(self) -> "Ch10Cfg":
@@ -604,14 +623,14 @@ class SwitchingRewardCfg(Strict):
     maximum speeds; acceleration errors by 10 rad/s^2, the order of the training references'
     peak accelerations."""
 
-    c1: NonNegFloat = 50.0    #: torques
-    c2: NonNegFloat = 500.0   #: position errors
-    c3: NonNegFloat = 1000.0  #: velocity errors
-    c4: NonNegFloat = 100.0   #: acceleration errors
-    tau_scale: list[PosFloat] = [1424.1, 412.6, 38.9]
-    e_scale: list[PosFloat] = [1.5708, 1.5708, 1.5708]
-    ed_scale: list[PosFloat] = [2.0071, 3.4907, 6.2832]
-    edd_scale: list[PosFloat] = [10.0, 10.0, 10.0]
+    c1: NonNegFloat  #: torques
+    c2: NonNegFloat  #: position errors
+    c3: NonNegFloat  #: velocity errors
+    c4: NonNegFloat  #: acceleration errors
+    tau_scale: list[PosFloat]
+    e_scale: list[PosFloat]
+    ed_scale: list[PosFloat]
+    edd_scale: list[PosFloat]
 
     @model_validator(mode="after")
     def _joints(self) -> "SwitchingRewardCfg":
@@ -626,18 +645,18 @@ class SwitchingEpisodeCfg(Strict):
     -> q0* over ``t_final`` seconds, decisions every ``decision_dt`` on the Chapter 5 simulation
     (its ``sim.dt``: 5e-5 s, 1000 substeps per decision)."""
 
-    t_final: PosFloat = 5.0       #: T_f, Sec 6.4
-    decision_dt: PosFloat = 0.05  #: Sec 6.4
+    t_final: PosFloat  #: T_f, Sec 6.4
+    decision_dt: PosFloat  #: Sec 6.4
     #: Sampling range of q0* and q_tm* per joint, deg (ours: the thesis says 'within the motion
     #: range of the respective joints' without listing it for the planar model).
-    q_range_deg: list[tuple[float, float]] = [(-90.0, 90.0), (-90.0, 90.0), (-90.0, 90.0)]
+    q_range_deg: list[tuple[float, float]]
     #: Range of t_m, s (ours: the thesis samples [0, T_f]; the end points make one segment last
     #: 0 s, i.e. an infinite acceleration).
-    t_m_range: tuple[PosFloat, PosFloat] = (0.5, 4.5)
+    t_m_range: tuple[PosFloat, PosFloat]
     #: q(0) = q0* + this, deg (Fig 6.3: q0 = [pi/15, 0, pi/2] for q0* = [0, 0, pi/2]).
-    initial_offset_deg: list[float] = [12.0, 0.0, 0.0]
+    initial_offset_deg: list[float]
     #: Fig 6.6 shows a torque peak at every switch: no bumpless transfer (the Chapter 5 runs use one).
-    bumpless_transfer: bool = False
+    bumpless_transfer: bool
 
     @model_validator(mode="after")
     def _check(self) -> "SwitchingEpisodeCfg":
@@ -667,21 +686,18 @@ class SwitchingTrajectoryCfg(Strict):
     q_tm_deg: list[float]
     t_m: PosFloat
     q0_deg: list[float]
-    sigma0: Literal[1, 2] = 1
+    sigma0: Literal[1, 2]
 
 
 class SwitchingValidationCfg(Strict):
     """Validation of a trained switching policy (Sec 6.4): the predefined trajectories plus
     ``n_random`` random ones drawn like the training episodes from seeds that never overlap them."""
 
-    trajectories: dict[str, SwitchingTrajectoryCfg] = {
-        "fig_6_3": SwitchingTrajectoryCfg(q0_ref_deg=[0.0, 0.0, 90.0], q_tm_deg=[22.5, 22.5, 0.0], t_m=2.5,
-                                          q0_deg=[12.0, 0.0, 90.0]),
-    }
-    figure_trajectory: str = "fig_6_3"  #: the one Figures 6.3, 6.5, 6.6 show
-    n_random: PosInt = 20
-    seed_offset: Annotated[int, Field(ge=0)] = 10_000
-    trace_every: PosInt = 50  #: keep every n-th simulation step in the figure traces (2.5 ms)
+    trajectories: dict[str, SwitchingTrajectoryCfg]
+    figure_trajectory: str  #: the one Figures 6.3, 6.5, 6.6 show
+    n_random: PosInt
+    seed_offset: Annotated[int, Field(ge=0)]
+    trace_every: PosInt  #: keep every n-th simulation step in the figure traces (2.5 ms)
 
     @model_validator(mode="after")
     def _check(self) -> "SwitchingValidationCfg":
@@ -694,19 +710,19 @@ class Ch6Cfg(Strict):
     """Chapter 6: NAF chooses the structure (1 decentralized, 2 centralized) of the Chapter 5
     controller every 0.05 s; 500 episodes per cost of the centralized structure."""
 
-    episodes: PosInt = 500                       #: Sec 6.4
+    episodes: PosInt  #: Sec 6.4
     #: Fig 6.4. Ints stay ints: a run is named ``cost<str(value)>``, as dvc.yaml's matrix spells it.
-    costs: tuple[Annotated[int, Field(ge=0)] | NonNegFloat, ...] = (0, 10, 20, 30, 50, 200)
+    costs: tuple[Annotated[int, Field(ge=0)] | NonNegFloat, ...]
     #: The costs of the thesis (Figs 6.4-6.6, claim C6.cost); the others of ``costs`` form a sweep (ours).
-    thesis_costs: tuple[Annotated[int, Field(ge=0)] | NonNegFloat, ...] = (0, 50, 200)
-    seeds: tuple[Annotated[int, Field(ge=0)], ...] = (0, 1, 2)
-    resume_every: PosInt = 50
-    reward: SwitchingRewardCfg = SwitchingRewardCfg()
-    episode: SwitchingEpisodeCfg = SwitchingEpisodeCfg()
-    naf: NAFCfg = NAFCfg(reward_scale=1.0e-2, buffer_size=50_000)
-    validation: SwitchingValidationCfg = SwitchingValidationCfg()
+    thesis_costs: tuple[Annotated[int, Field(ge=0)] | NonNegFloat, ...]
+    seeds: tuple[Annotated[int, Field(ge=0)], ...]
+    resume_every: PosInt
+    reward: SwitchingRewardCfg
+    episode: SwitchingEpisodeCfg
+    naf: NAFCfg
+    validation: SwitchingValidationCfg
     #: Degree of the polynomial trend of Fig 6.4 (the thesis draws one, degree not given).
-    trend_degree: PosInt = 3
+    trend_degree: PosInt
 
     @model_validator(mode="after")
     def _check(self) -> "Ch6Cfg":
@@ -727,11 +743,11 @@ class TeleopSceneCfg(Strict):
     robot, the operator sweeps along x). Sizes and placements are ours (the thesis gives none)."""
 
     #: The robot's base stands on a riser: the table top is this far below the base frame, m.
-    pedestal_height: PosFloat = 0.25
-    table_size: tuple[PosFloat, PosFloat] = (1.6, 1.2)  #: table top, x and y extents, m
-    table_centre: tuple[float, float] = (0.0, 0.25)     #: table top centre (x, y), m
-    box_centre: tuple[float, float] = (0.0, 0.42)       #: box footprint centre (x, y) on the table, m
-    box_size: tuple[PosFloat, PosFloat, PosFloat] = (0.20, 0.16, 0.30)  #: box extents x, y, z, m
+    pedestal_height: PosFloat
+    table_size: tuple[PosFloat, PosFloat]  #: table top, x and y extents, m
+    table_centre: tuple[float, float]  #: table top centre (x, y), m
+    box_centre: tuple[float, float]  #: box footprint centre (x, y) on the table, m
+    box_size: tuple[PosFloat, PosFloat, PosFloat]  #: box extents x, y, z, m
 
     @property
     def table_z(self) -> float:
@@ -748,69 +764,60 @@ class OperatorCfg(Strict):
     """The generated operator data set (Sec 12.3): the thesis recorded a human arm tracker [92];
     the generator and every number below are ours unless marked."""
 
-    topic: str = "/arm_tracker/hand"  #: geometry_msgs/PointStamped topic in the bags
-    frame_id: str = "base"            #: header.frame_id: the robot frame O-xyz
-    rate_hz: PosFloat = 20.0          #: one point per control step (50 ms)
+    topic: str  #: geometry_msgs/PointStamped topic in the bags
+    frame_id: str  #: header.frame_id: the robot frame O-xyz
+    rate_hz: PosFloat  #: one point per control step (50 ms)
     #: p* bounds of Sec 12.3 per axis (thesis), m.
-    bounds: tuple[tuple[float, float], tuple[float, float], tuple[float, float]] = (
-        (-0.57, 0.53), (-0.15, 0.60), (-0.23, 0.72))
-    idle_s: PosFloat = 5.0            #: idle at the start of each segment (thesis)
-    train_points: PosInt = 447_500    #: size of the training set (thesis)
-    train_recordings: PosInt = 250    #: recordings the training set is split into
-    n_test: PosInt = 500              #: test trajectories (thesis)
-    test_steps: PosInt = 800          #: 40 s each (thesis)
-    n_experiments: PosInt = 25        #: Table 12.2 runs (thesis)
-    n_fast: PosInt = 25               #: Set 2 runs on the faster reference
-    fast_factor: Annotated[float, Field(gt=1)] = 2.0  #: Set 2's reference speed-up
-    sweep_s: tuple[PosFloat, PosFloat] = (2.5, 4.5)   #: duration of one left-right sweep
-    tremor_m: NonNegFloat = 0.002     #: RMS of the hand tremor, m
-    tremor_hz: tuple[PosFloat, PosFloat] = (8.0, 12.0)  #: physiological tremor band
-    seed: Annotated[int, Field(ge=0)] = 1212
+    bounds: tuple[tuple[float, float], tuple[float, float], tuple[float, float]]
+    idle_s: PosFloat  #: idle at the start of each segment (thesis)
+    train_points: PosInt  #: size of the training set (thesis)
+    train_recordings: PosInt  #: recordings the training set is split into
+    n_test: PosInt  #: test trajectories (thesis)
+    test_steps: PosInt  #: 40 s each (thesis)
+    n_experiments: PosInt  #: Table 12.2 runs (thesis)
+    n_fast: PosInt  #: Set 2 runs on the faster reference
+    fast_factor: Annotated[float, Field(gt=1)]  #: Set 2's reference speed-up
+    sweep_s: tuple[PosFloat, PosFloat]  #: duration of one left-right sweep
+    tremor_m: NonNegFloat  #: RMS of the hand tremor, m
+    tremor_hz: tuple[PosFloat, PosFloat]  #: physiological tremor band
+    seed: Annotated[int, Field(ge=0)]
 
 
 class MPCCfg(Strict):
     """The MPC of Sec 12.4: FHOCP (12.5) with reward (12.3), solved by Gauss-Newton SQP."""
 
-    horizon: PosInt = 20              #: N (thesis)
+    horizon: PosInt  #: N (thesis)
     #: Robot spheres of (12.5d): (link, offset in the link frame x, y, z, radius), m (ours; 7 as the thesis).
-    #: Default: ours, cover ur5.CAPSULES (tests/test_mpc.py checks it): shoulder 1, upper arm 2,
+    #: Ours; they cover ur5.CAPSULES (tests/test_mpc.py checks it): shoulder 1, upper arm 2,
     #: forearm 2 (two spheres of minimal radius per capsule), the wrist group 1 (body 3: its own
     #: capsule and wrist 2's, which lies on joint 5's axis and so is fixed in body 3's frame), wrist 3 1.
-    spheres: tuple[tuple[int, float, float, float, PosFloat], ...] = (
-        (0, 0.0, 0.0, 0.02, 0.135),
-        (1, -0.0829, 0.0, 0.13585, 0.143),
-        (1, -0.3421, 0.0, 0.13585, 0.143),
-        (2, -0.0798, 0.0, 0.01615, 0.1249),
-        (2, -0.31245, 0.0, 0.01615, 0.1249),
-        (3, 0.0, -0.047325, 0.054575, 0.1173),
-        (5, 0.0, 0.0, 0.04115, 0.0812),
-    )
-    qpsol: Literal["qpoases", "osqp"] = "qpoases"  #: the thesis' ACADO used qpOASES
-    sqp_iterations: PosInt = 3        #: SQP iterations per control step (ours)
-    speed_window: PosInt = 3          #: samples of the backward difference estimating p*-dot (ours)
+    spheres: tuple[tuple[int, float, float, float, PosFloat], ...]
+    qpsol: Literal["qpoases", "osqp"]  #: the thesis' ACADO used qpOASES
+    sqp_iterations: PosInt  #: SQP iterations per control step (ours)
+    speed_window: PosInt  #: samples of the backward difference estimating p*-dot (ours)
 
 
 class TeleopEvalCfg(Strict):
-    n_test: PosInt = 500              #: test trajectories run (Sec 12.3.1), the first of the test set
-    first_steps: PosInt = 360         #: the first 18 s (Sec 12.3.1)
-    batch: PosInt = 100               #: test runs side by side (one policy call per step for all)
-    experiment_seed: Annotated[int, Field(ge=0)] = 0  #: the trained agent of the Sec 12.5 experiments
+    n_test: PosInt  #: test trajectories run (Sec 12.3.1), the first of the test set
+    first_steps: PosInt  #: the first 18 s (Sec 12.3.1)
+    batch: PosInt  #: test runs side by side (one policy call per step for all)
+    experiment_seed: Annotated[int, Field(ge=0)]  #: the trained agent of the Sec 12.5 experiments
 
 
 class Ch12Cfg(Strict):
     """Chapter 12: UR5 teleoperation with NAF (Table 12.1) against MPC (Sec 12.4)."""
 
-    episodes: PosInt = 700            #: Sec 12.3
-    seeds: tuple[Annotated[int, Field(ge=0)], ...] = (0,)
-    resume_every: PosInt = 50
+    episodes: PosInt  #: Sec 12.3
+    seeds: tuple[Annotated[int, Field(ge=0)], ...]
+    resume_every: PosInt
     #: Table 12.1: c1 1000, c2 200, c3 60, delta_T 0.1, g 8, delta_O 0.1.
-    reward: RewardCfg = RewardCfg(d_ref=0.1)
-    env: EnvCfg = EnvCfg()            #: 360 steps of 50 ms, physics at 200 Hz (Sec 12.2.1)
-    naf: NAFCfg = NAFCfg(buffer_size=252_000)
-    scene: TeleopSceneCfg = TeleopSceneCfg()
-    operator: OperatorCfg = OperatorCfg()
-    mpc: MPCCfg = MPCCfg()
-    eval: TeleopEvalCfg = TeleopEvalCfg()
+    reward: RewardCfg
+    env: EnvCfg  #: 360 steps of 50 ms, physics at 200 Hz (Sec 12.2.1)
+    naf: NAFCfg
+    scene: TeleopSceneCfg
+    operator: OperatorCfg
+    mpc: MPCCfg
+    eval: TeleopEvalCfg
 
     @model_validator(mode="after")
     def _one_sample_per_step(self) -> "Ch12Cfg":
@@ -831,55 +838,55 @@ class Obstacle2Cfg(Strict):
     """The second obstacle of Case C and of the welding task (Sec 11.4): "different shape" (a box)
     at a different height (sizes and placement are ours; the thesis gives none)."""
 
-    half_size: tuple[PosFloat, PosFloat, PosFloat] = (0.15, 0.15, 0.15)  #: m
-    height: PosFloat = 1.75  #: centre height, m (its bottom face 7.5 cm above the forearm at home)
+    half_size: tuple[PosFloat, PosFloat, PosFloat]  #: m
+    height: PosFloat  #: centre height, m (its bottom face 7.5 cm above the forearm at home)
     #: ``random_plane``: Case 6's motion in Case 6's area at ``height``; ``deterministic``: back and
     #: forth along y at ``x`` over ``path_length`` (the welding task's "different behaviour").
-    motion: Literal["random_plane", "deterministic"] = "random_plane"
-    x: PosFloat = 0.8  #: m
-    path_length: PosFloat = 1.3  #: m
+    motion: Literal["random_plane", "deterministic"]
+    x: PosFloat  #: m
+    path_length: PosFloat  #: m
 
 
 class WeldCfg(Strict):
     """The spot-welding task (Figures 11.6-11.7; the path's size and the tolerance are ours)."""
 
-    n_points: PosInt = 8  #: weld points on the circle
-    radius: PosFloat = 0.15  #: m, about the production line's centre
-    tolerance: PosFloat = 0.05  #: m: a point is reached when d_t <= tolerance, then the target advances
-    n_steps: PosInt = 900  #: control steps per run (45 s)
-    n_runs: PosInt = 10  #: runs per strategy (seeds seed_offset + i)
-    seed_offset: Annotated[int, Field(ge=0)] = 30_000
-    obstacle2_motion: Literal["random_plane", "deterministic"] = "deterministic"
+    n_points: PosInt  #: weld points on the circle
+    radius: PosFloat  #: m, about the production line's centre
+    tolerance: PosFloat  #: m: a point is reached when d_t <= tolerance, then the target advances
+    n_steps: PosInt  #: control steps per run (45 s)
+    n_runs: PosInt  #: runs per strategy (seeds seed_offset + i)
+    seed_offset: Annotated[int, Field(ge=0)]
+    obstacle2_motion: Literal["random_plane", "deterministic"]
 
 
 class PlannerCfg(Strict):
     """SBL (OMPL) in joint space, then a time law (Sec 11.2; the thesis used V-Rep's SBL and
     Reflexxes Type II; ours: OMPL's SBL and ruckig with infinite jerk, i.e. trapezoidal)."""
 
-    time_limit: PosFloat = 2.0  #: s per query (never reached without obstacles)
-    range: NonNegFloat = 0.0  #: SBL's maximum motion per tree extension, rad (0: OMPL's default)
-    resolution: Annotated[float, Field(gt=0, lt=1)] = 0.005  #: motion-validity step, fraction of the space extent
-    simplify: bool = True  #: shortcut the path (OMPL's PathSimplifier)
+    time_limit: PosFloat  #: s per query (never reached without obstacles)
+    range: NonNegFloat  #: SBL's maximum motion per tree extension, rad (0: OMPL's default)
+    resolution: Annotated[float, Field(gt=0, lt=1)]  #: motion-validity step, fraction of the space extent
+    simplify: bool  #: shortcut the path (OMPL's PathSimplifier)
     #: Trajectory speed and acceleration: fractions of the joint speed limits, and per second.
-    speed_scale: Annotated[float, Field(gt=0, le=1)] = 0.25
-    accel_per_s: PosFloat = 2.0  #: a_max,i = accel_per_s * speed_scale * v_max,i (1/s)
-    ik_tolerance: PosFloat = 0.005  #: m, position IK of the target
-    ik_iterations: PosInt = 300
-    ik_damping: PosFloat = 0.05  #: damped least squares lambda, m
+    speed_scale: Annotated[float, Field(gt=0, le=1)]
+    accel_per_s: PosFloat  #: a_max,i = accel_per_s * speed_scale * v_max,i (1/s)
+    ik_tolerance: PosFloat  #: m, position IK of the target
+    ik_iterations: PosInt
+    ik_damping: PosFloat  #: damped least squares lambda, m
 
 
 class ProtocolCfg(Strict):
     """The evaluation of Sec 11.4: 500 targets spanning the workspace, each repeated 30 times with a
     random initial configuration and obstacle."""
 
-    grid: tuple[PosInt, PosInt] = (20, 25)  #: targets on the production line: x (depth) by y (width)
-    n_reps: PosInt = 30
-    batch: PosInt = 100  #: episodes side by side (one policy call per step)
-    seed_offset: Annotated[int, Field(ge=0)] = 20_000
-    random_init: bool = True  #: q0 uniform over the joint ranges (Sec 9.4's definition)
+    grid: tuple[PosInt, PosInt]  #: targets on the production line: x (depth) by y (width)
+    n_reps: PosInt
+    batch: PosInt  #: episodes side by side (one policy call per step)
+    seed_offset: Annotated[int, Field(ge=0)]
+    random_init: bool  #: q0 uniform over the joint ranges (Sec 9.4's definition)
     #: ours: the repetitions split into len(shards) contiguous blocks, one ch11_eval run each (a
     #: cluster spreads them; the stacked shards are one unsharded run's results byte for byte)
-    shards: tuple[Annotated[int, Field(ge=0)], ...] = (0,)
+    shards: tuple[Annotated[int, Field(ge=0)], ...]
 
     @model_validator(mode="after")
     def _check_shards(self) -> "ProtocolCfg":
@@ -897,41 +904,37 @@ class ScenarioCfg(Strict):
 
     case: str
     policy: str
-    two_obstacles: bool = False
+    two_obstacles: bool
 
 
 class APFCfg(Strict):
     """Khatib's Artificial Potential Fields [64] as the model-based avoidance (Sec 11.4.3; gains ours)."""
 
-    k_att: PosFloat = 60.0  #: 1/s^2, attractive stiffness of the end-effector (operational space)
-    k_vel: PosFloat = 15.0  #: 1/s, operational-space damping
-    k_null: PosFloat = 8.0  #: 1/s, joint-space damping (null space of the 3-D task)
-    eta: PosFloat = 0.6  #: m^3/s^2, repulsive gain (per unit of the point's operational inertia)
-    rho0: PosFloat = 0.3  #: m, influence distance of the obstacles
-    v_att: PosFloat = 0.5  #: m/s, speed bound of the attraction (saturated, as Khatib)
-    n_runs: PosInt = 10  #: Case C episodes per strategy
-    seed_offset: Annotated[int, Field(ge=0)] = 40_000
+    k_att: PosFloat  #: 1/s^2, attractive stiffness of the end-effector (operational space)
+    k_vel: PosFloat  #: 1/s, operational-space damping
+    k_null: PosFloat  #: 1/s, joint-space damping (null space of the 3-D task)
+    eta: PosFloat  #: m^3/s^2, repulsive gain (per unit of the point's operational inertia)
+    rho0: PosFloat  #: m, influence distance of the obstacles
+    v_att: PosFloat  #: m/s, speed bound of the attraction (saturated, as Khatib)
+    n_runs: PosInt  #: Case C episodes per strategy
+    seed_offset: Annotated[int, Field(ge=0)]
 
 
 class Ch11Cfg(Strict):
     """Chapter 11: Algorithm 3 (switch at m = min_i d_oi < epsilon) and its evaluation."""
 
-    epsilon: PosFloat = 0.16  #: m, Sec 11.4
-    hold_steps: PosInt = 2  #: control steps a mode is kept after a switch (ours: "a short transient")
-    policy_seed: Annotated[int, Field(ge=0)] = 0  #: the training seed of the deployed policies
-    obstacle2: Obstacle2Cfg = Obstacle2Cfg()
-    scenarios: dict[str, ScenarioCfg] = {
-        "A": ScenarioCfg(case="case6", policy="case6_from_case2_experience"),
-        "B": ScenarioCfg(case="case7", policy="case7_from_case2_experience"),
-        "C": ScenarioCfg(case="case6", policy="ch11", two_obstacles=True),
-    }
-    planner: PlannerCfg = PlannerCfg()
-    protocol: ProtocolCfg = ProtocolCfg()
-    weld: WeldCfg = WeldCfg()
-    apf: APFCfg = APFCfg()
+    epsilon: PosFloat  #: m, Sec 11.4
+    hold_steps: PosInt  #: control steps a mode is kept after a switch (ours: "a short transient")
+    policy_seed: Annotated[int, Field(ge=0)]  #: the training seed of the deployed policies
+    obstacle2: Obstacle2Cfg
+    scenarios: dict[str, ScenarioCfg]
+    planner: PlannerCfg
+    protocol: ProtocolCfg
+    weld: WeldCfg
+    apf: APFCfg
     #: Figure 11.1: planning problems with a static obstacle, planned with and without it.
-    planning_problems: PosInt = 100
-    planning_seed: Annotated[int, Field(ge=0)] = 1100
+    planning_problems: PosInt
+    planning_seed: Annotated[int, Field(ge=0)]
 
     @model_validator(mode="after")
     def _check(self) -> "Ch11Cfg":
@@ -948,31 +951,31 @@ class Ch11Cfg(Strict):
 class BridgeCfg(Strict):
     """The bridge of Sec 13.2.1 between the virtual VT6 and the controller (emulator); ours."""
 
-    host: str = "127.0.0.1"  #: where the stage starts the controller emulator (loopback only)
-    port: Annotated[int, Field(ge=0, le=65535)] = 0  #: 0: an ephemeral port
+    host: str  #: where the stage starts the controller emulator (loopback only)
+    port: Annotated[int, Field(ge=0, le=65535)]  #: 0: an ephemeral port
     #: ``external``: lock-step replay (the emulator's clock advances by Wait, repeatable);
     #: ``wall``: both sides in real time (a live run; not repeatable byte for byte).
-    clock: Literal["external", "wall"] = "external"
-    stream_every: PosInt = 1  #: control steps between two streamed joint configurations
-    latency_steps: Annotated[int, Field(ge=0)] = 0  #: samples held back before sending (link latency)
-    speed: Annotated[float, Field(ge=1, le=100)] = 50.0  #: the controller's Speed (% of Table 13.1)
-    accel: Annotated[float, Field(ge=1, le=100)] = 50.0  #: the controller's Accel (%)
-    settle_s: PosFloat = 10.0  #: longest wait for the arm to reach the start / come to rest, s
+    clock: Literal["external", "wall"]
+    stream_every: PosInt  #: control steps between two streamed joint configurations
+    latency_steps: Annotated[int, Field(ge=0)]  #: samples held back before sending (link latency)
+    speed: Annotated[float, Field(ge=1, le=100)]  #: the controller's Speed (% of Table 13.1)
+    accel: Annotated[float, Field(ge=1, le=100)]  #: the controller's Accel (%)
+    settle_s: PosFloat  #: longest wait for the arm to reach the start / come to rest, s
 
 
 class ReplayCfg(Strict):
     """The comparison of the virtual and the real side (Sec 13.2.2, Figures 13.8-13.9)."""
 
-    virtual_topic: str = "/virtual/joint_states"
-    real_topic: str = "/real/joint_states"  #: sensor_msgs/JointState of the robot's side
+    virtual_topic: str
+    real_topic: str  #: sensor_msgs/JointState of the robot's side
     #: A user's recording of the real robot (ROS 1 .bag or ROS 2 bag; JointState on ``real_topic``)
     #: compared with the virtual run instead of the emulator's side; empty: the emulator's.
-    real_bag: str = ""
+    real_bag: str
     #: The recording's names of J1..J6, in that order (a driver's own scheme, e.g. ``[shoulder,
     #: ...]``); empty: matched by name j1..j6, or by joint number (joint_1..joint_6, J1, axis_1).
-    real_joint_names: tuple[str, ...] = ()
-    rate_hz: PosFloat = 100.0  #: grid of the cross-correlation
-    max_lag_s: PosFloat = 3.0
+    real_joint_names: tuple[str, ...]
+    rate_hz: PosFloat  #: grid of the cross-correlation
+    max_lag_s: PosFloat
 
     @model_validator(mode="after")
     def _six_names(self) -> "ReplayCfg":
@@ -986,44 +989,44 @@ class Ch13Cfg(Strict):
     """Chapter 13: the VT6's collision-avoidance policy (Chapter 9's training, 550 episodes) and the
     hybrid spot-welding run replayed through the controller interface."""
 
-    episodes: PosInt = 550  #: Sec 13.2
-    seed: Annotated[int, Field(ge=0)] = 0
-    resume_every: PosInt = 50
-    case: str = "case6"  #: the Chapter 10 case whose target and obstacle motion the VT6 task scales
+    episodes: PosInt  #: Sec 13.2
+    seed: Annotated[int, Field(ge=0)]
+    resume_every: PosInt
+    case: str  #: the Chapter 10 case whose target and obstacle motion the VT6 task scales
     #: Algorithm 3's threshold in the VT6 scene (ours: Sec 11.4's 0.16 m scaled with the scene, x0.63);
     #: the planner and the hold-off are Chapter 11's.
-    epsilon: PosFloat = 0.10
-    weld: WeldCfg = WeldCfg(radius=0.08, tolerance=0.03, n_runs=1, seed_offset=31_000)
-    bridge: BridgeCfg = BridgeCfg()
-    replay: ReplayCfg = ReplayCfg()
+    epsilon: PosFloat
+    weld: WeldCfg
+    bridge: BridgeCfg
+    replay: ReplayCfg
 
 
 class ReportCfg(Strict):
     """Where the report finds the thesis' own values and the claims to judge."""
 
-    reference: str = "data/reference/thesis_values.yaml"
-    claims: str = "data/reference/claims.yaml"
-    deviations: str = "data/reference/deviations.yaml"
-    output: str = "thesis_tables.md"
+    reference: str
+    claims: str
+    deviations: str
+    output: str
 
 
 class Params(Strict):
     """The whole ``params.yaml``."""
 
-    ch2: Ch2Cfg = Ch2Cfg()
+    ch2: Ch2Cfg
     ch5: Ch5Cfg
-    ch6: Ch6Cfg = Ch6Cfg()
+    ch6: Ch6Cfg
     ch9: Ch9Cfg
-    ch9_ablation: Ch9AblationCfg | None = None
-    ch10: Ch10Cfg = Ch10Cfg()
-    ch12: Ch12Cfg = Ch12Cfg()
-    ch11: Ch11Cfg = Ch11Cfg()
-    ch13: Ch13Cfg = Ch13Cfg()
-    report: ReportCfg = ReportCfg()
+    ch9_ablation: Ch9AblationCfg | None
+    ch10: Ch10Cfg
+    ch12: Ch12Cfg
+    ch11: Ch11Cfg
+    ch13: Ch13Cfg
+    report: ReportCfg
     #: Where stages write figures and metrics (one paths home for every stage).
-    figures_dir: str = "figures"
-    metrics_dir: str = "metrics"
-    data_dir: str = "data"
+    figures_dir: str
+    metrics_dir: str
+    data_dir: str
 
     @model_validator(mode="after")
     def _transfer_sources(self) -> "Params":

@@ -16,6 +16,19 @@ os.environ.setdefault("MUJOCO_GL", "disable")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 
+def repo_params():
+    """The repository's params.yaml, validated: every test's source of config values (the schema
+    holds none)."""
+    from selfconf.config import load_params
+
+    return load_params(ROOT / "params.yaml")
+
+
+def with_(model, **changes):
+    """``model`` with ``changes`` applied and validated again (a test's explicit variant)."""
+    return type(model).model_validate({**model.model_dump(), **changes})
+
+
 def merge(base: dict, overrides: dict) -> dict:
     """Recursively replace ``base``'s keys by ``overrides``' (a new dict; inputs untouched)."""
     out = copy.deepcopy(base)

@@ -10,8 +10,8 @@ import pytest
 import torch as th
 import yaml
 
-from conftest import ROOT
-from selfconf.config import ConfigError, EnvCfg, SceneCfg, ch9_variant, load_params, parse_params
+from conftest import ROOT, repo_params, with_
+from selfconf.config import ConfigError, ch9_variant, load_params, parse_params
 from selfconf.envs import collision_avoidance as ca
 from selfconf.envs.actions import action_bound
 from selfconf.report import ablation_ch9 as A
@@ -39,8 +39,8 @@ def test_action_bound_forms_and_cap():
 
 
 def test_bounded_env_spec_and_rejection():
-    env = ca.make_env(ca.TaskCfg(target="fixed", obstacle="deterministic"), SceneCfg(),
-                      EnvCfg(action_bound=1.0), seed=0)
+    P = repo_params()
+    env = ca.make_env(P.ch9.cases["case1"], P.ch9.scene, with_(P.ch9.env, action_bound=1.0), P.ch9.reward, seed=0)
     spec = env.action_spec()
     np.testing.assert_array_equal(spec.maximum, np.ones(6))
     np.testing.assert_array_equal(spec.minimum, -np.ones(6))
@@ -63,8 +63,9 @@ def test_config_names_a_bad_bound():
 def _push(contacts: bool) -> tuple[np.ndarray, float]:
     """The arm at rest in the sphere's way; returns (joint displacement, min d_O) after the sphere
     has swept through the arm's place."""
-    scene = SceneCfg(obstacle_contacts=contacts)
-    env = ca.make_env(ca.TaskCfg(target="fixed", obstacle="deterministic"), scene, EnvCfg(), seed=0)
+    P = repo_params()
+    scene = with_(P.ch9.scene, obstacle_contacts=contacts, path_z=1.05)  # the pose below leans into a 1.05 m path
+    env = ca.make_env(P.ch9.cases["case1"], scene, with_(P.ch9.env, action_bound="speed_limits"), P.ch9.reward, seed=0)
     env.reset()
     ph = env.physics
     with ph.reset_context():  # leaning over the path, the forearm down through the sphere's height
@@ -88,7 +89,8 @@ def test_contacts_let_the_sphere_push_the_arm():
 
 
 def test_contacts_off_keeps_the_model_as_before():
-    xml = robot.build_mjcf(SceneCfg(), EnvCfg())
+    P = repo_params()
+    xml = robot.build_mjcf(with_(P.ch9.scene, obstacle_contacts=False), P.ch9.env)
     assert '<flag contact="disable"/>' in xml and "conaffinity=\"1\"" not in xml
 
 

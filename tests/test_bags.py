@@ -8,17 +8,19 @@ import numpy as np
 import pytest
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 
-from selfconf.config import OperatorCfg, TeleopSceneCfg
+from conftest import repo_params
 from selfconf.teleop import bags
 from selfconf.teleop import operator as op
 
-CFG = OperatorCfg()
+P = repo_params()
+
+CFG = P.ch12.operator
 TS = bags._typestore()
 
 
 @pytest.fixture(scope="module")
 def trajectory():
-    return op.generate_trajectory(CFG, TeleopSceneCfg(), 300, op.set_rng(CFG, 1, 0))
+    return op.generate_trajectory(CFG, P.ch12.scene, 300, op.set_rng(CFG, 1, 0))
 
 
 def _raw_bag(path, stamps_ns, points, *, topic=CFG.topic, frame_id=CFG.frame_id, bag_ns=None,

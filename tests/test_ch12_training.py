@@ -6,16 +6,18 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from selfconf.config import Ch12Cfg, EnvCfg, NAFCfg, OperatorCfg, TeleopEvalCfg
+from conftest import repo_params, with_
 from selfconf.io import read_json
 from selfconf.rl.training import EPISODES, WEIGHTS
 from selfconf.robots import ur5
 from selfconf.teleop import training as T
 from selfconf.teleop.operator import generate_trajectory
 
-CFG = Ch12Cfg(episodes=3, resume_every=1, env=EnvCfg(n_steps=30),
-              naf=NAFCfg(net_arch=(16, 16), batch_size=8, buffer_size=500, learning_starts=5),
-              operator=OperatorCfg(idle_s=0.5), eval=TeleopEvalCfg(first_steps=10, batch=2))
+P = repo_params()
+
+CFG = with_(P.ch12, episodes=3, resume_every=1, env=with_(P.ch12.env, n_steps=30),
+              naf=with_(P.ch12.naf, net_arch=(16, 16), batch_size=8, buffer_size=500, learning_starts=5),
+              operator=with_(P.ch12.operator, idle_s=0.5), eval=with_(P.ch12.eval, first_steps=10, batch=2))
 
 
 @pytest.fixture(scope="module")

@@ -7,13 +7,21 @@ import mujoco
 import numpy as np
 import pytest
 
-from selfconf.config import EnvCfg, RewardCfg, SceneCfg, TaskCfg
+from conftest import repo_params, with_
 from selfconf.envs import collision_avoidance as ca
 from selfconf.envs import reward as reward_mod
 from selfconf.envs.gym_adapter import DmControlGym, make_gym_env
 from selfconf.robots import comau_smart3 as robot
 
-SCENE, ENV, REWARD = SceneCfg(), EnvCfg(), RewardCfg()
+P = repo_params()
+# Chapter 9's scene and reward; the action bound widest (each joint's speed limit), so that these
+# tests reach every joint speed
+SCENE, REWARD = P.ch9.scene, P.ch9.reward
+ENV = with_(P.ch9.env, action_bound="speed_limits")
+
+
+def _case(name: str, seed: int, random_init: bool = False):
+    return ca.make_env(with_(P.ch9.cases[name], random_init=random_init), SCENE, ENV, REWARD, seed)
 VMAX = robot.velocity_limits()
 
 
@@ -40,7 +48,7 @@ def _segment_distance(p, a, b):
 
 
 def test_observation_order_shape_and_values():
-    env = ca.case4(seed=3, random_init=True)
+    env = _case("case4", 3, random_init=True)
     ts = env.reset()
     for a in _actions(0, 5):
         ts = env.step(a)
@@ -59,7 +67,7 @@ def test_observation_order_shape_and_values():
 
 
 def test_home_start_and_fixed_target():
-    env = ca.case1(seed=0)
+    env = _case("case1", 0)
     obs = env.reset().observation
     np.testing.assert_array_equal(obs["q"], np.zeros(6))
     np.testing.assert_array_equal(obs["qdot"], np.zeros(6))
@@ -68,7 +76,7 @@ def test_home_start_and_fixed_target():
 
 
 def test_random_target_is_uniform_over_the_line_surface():
-    env = ca.case3(seed=11)
+    env = _case("case3", 11)
     pts = np.array([env.reset().observation["p_target"] for _ in range(200)])
     assert np.all(np.abs(pts[:, 0] - SCENE.line_x) <= 0.5 * SCENE.line_depth)
     assert np.all(np.abs(pts[:, 1]) <= 0.5 * SCENE.line_width)
@@ -77,7 +85,7 @@ def test_random_target_is_uniform_over_the_line_surface():
 
 
 def test_random_init_samples_within_the_joint_ranges():
-    env = ca.case2(seed=5, random_init=True)
+    env = _case("case2", 5, random_init=True)
     lim = robot.joint_limits()
     qs = np.array([env.reset().observation["q"] for _ in range(100)])
     assert np.all(qs >= lim[:, 0]) and np.all(qs <= lim[:, 1])
@@ -86,7 +94,7 @@ def test_random_init_samples_within_the_joint_ranges():
 
 
 def test_d_obstacle_matches_capsule_sphere_geometry():
-    env = ca.case4(seed=2, random_init=True)
+    env = _case("case4", 2, random_init=True)
     ph = env.physics
     rng = np.random.default_rng(0)
     for _ in range(5):
@@ -106,7 +114,7 @@ def test_d_obstacle_matches_capsule_sphere_geometry():
 
 
 def test_deterministic_obstacle_moves_back_and_forth_at_0p2():
-    env = ca.case1(seed=0)
+    env = _case("case1", 0)
     ts = env.reset()
     ys, speeds = [ts.observation["p_obstacle"].copy()], []
     while not ts.last():
@@ -131,7 +139,7 @@ def test_deterministic_obstacle_moves_back_and_forth_at_0p2():
 
 
 def test_random_obstacle_reverses_and_stops_inside_its_path():
-    env = ca.case2(seed=4)
+    env = _case("case2", 4)
     half = 0.5 * SCENE.path_length
     step = SCENE.obstacle_speed * ENV.control_dt
     stops = reversals = 0
@@ -156,7 +164,7 @@ def test_random_obstacle_reverses_and_stops_inside_its_path():
 
 
 def test_collision_flag_and_reward_in_a_colliding_pose():
-    env = ca.case1(seed=0)
+    env = _case("case1", 0)
     env.reset()
     ph = env.physics
     with ph.reset_context():  # leaning over the path, the forearm down through the sphere's height
@@ -171,7 +179,7 @@ def test_collision_flag_and_reward_in_a_colliding_pose():
 
 
 def test_reward_equals_the_reward_module_of_the_logged_quantities():
-    env = ca.case4(seed=9)
+    env = _case("case4", 9)
     acts = _actions(1, 40, scale=0.6)
     obs, rewards, infos = _rollout(env, acts)
     for a, r, info, o in zip(acts, rewards, infos, obs[1:]):
@@ -186,9 +194,9 @@ def test_reward_equals_the_reward_module_of_the_logged_quantities():
 
 def test_same_seed_same_trajectory_different_seed_differs():
     acts = _actions(2, 60)
-    a1 = _rollout(ca.case4(seed=21, random_init=True), acts)
-    a2 = _rollout(ca.case4(seed=21, random_init=True), acts)
-    b = _rollout(ca.case4(seed=22, random_init=True), acts)
+    a1 = _rollout(_case("case4", 21, random_init=True), acts)
+    a2 = _rollout(_case("case4", 21, random_init=True), acts)
+    b = _rollout(_case("case4", 22, random_init=True), acts)
     np.testing.assert_array_equal(a1[0], a2[0])
     np.testing.assert_array_equal(a1[1], a2[1])
     assert not np.array_equal(a1[0], b[0])
@@ -197,7 +205,7 @@ def test_same_seed_same_trajectory_different_seed_differs():
 @pytest.mark.parametrize("bad, joint", [((np.nan, 1), "j2"), ((np.inf, 0), "j1"),
                                         ((-np.inf, 5), "j6"), ((1.01, 3), "j4")])
 def test_out_of_spec_action_raises(bad, joint):
-    env = ca.case1(seed=0)
+    env = _case("case1", 0)
     env.reset()
     value, i = bad
     a = np.zeros(6)
@@ -213,7 +221,7 @@ def test_out_of_spec_action_raises(bad, joint):
 
 
 def test_episode_is_360_steps_and_ends_by_time_limit():
-    env = ca.case3(seed=0)
+    env = _case("case3", 0)
     ts = env.reset()
     n = 0
     while not ts.last():
@@ -225,7 +233,7 @@ def test_episode_is_360_steps_and_ends_by_time_limit():
 
 
 def test_velocity_reference_is_tracked_in_the_env():
-    env = ca.case1(seed=0)
+    env = _case("case1", 0)
     env.reset()
     ref = 0.2 * VMAX * np.array([1, -1, 1, -1, 1, -1])
     ts = env.step(ref)
@@ -235,7 +243,7 @@ def test_velocity_reference_is_tracked_in_the_env():
 def test_gym_adapter_passes_sb3_check_and_flattens_in_94_order():
     from stable_baselines3.common.env_checker import check_env
 
-    g = make_gym_env(ca.CASES["case4"], SCENE, ENV, REWARD, seed=0)
+    g = make_gym_env(P.ch9.cases["case4"], SCENE, ENV, REWARD, seed=0)
     assert isinstance(g, DmControlGym) and g.dm_env is not None
     with pytest.warns(UserWarning, match="symmetric and normalized"):
         check_env(g, warn=True)
@@ -249,7 +257,7 @@ def test_gym_adapter_passes_sb3_check_and_flattens_in_94_order():
 
 
 def test_gym_reset_seed_is_deterministic_and_truncates_at_360():
-    g = make_gym_env(TaskCfg(target="random", obstacle="random", random_init=True), SCENE, ENV, REWARD, seed=0)
+    g = make_gym_env(P.ch9.cases["case4_random_init"], SCENE, ENV, REWARD, seed=0)
     acts = _actions(3, ENV.n_steps, scale=0.2)
 
     def run(seed):
@@ -266,14 +274,14 @@ def test_gym_reset_seed_is_deterministic_and_truncates_at_360():
     np.testing.assert_array_equal(x1, x2)
     assert not np.array_equal(x1, y)
     # the gym episode of seed s is the dm_control episode of make_env(seed=s)
-    dm = ca.make_env(TaskCfg(target="random", obstacle="random", random_init=True), SCENE, ENV, REWARD, seed=7)
+    dm = ca.make_env(P.ch9.cases["case4_random_init"], SCENE, ENV, REWARD, seed=7)
     np.testing.assert_array_equal(x1[0], np.concatenate(list(dm.reset().observation.values())).astype(np.float32))
 
 
 def test_physics_pickles_and_copies_with_its_velocity_loop():
     import pickle
 
-    env = ca.case1(seed=0)
+    env = _case("case1", 0)
     env.reset()
     env.step(0.2 * VMAX)
     for ph in (pickle.loads(pickle.dumps(env.physics)), env.physics.copy()):

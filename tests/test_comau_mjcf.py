@@ -6,10 +6,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from selfconf.config import EnvCfg, SceneCfg
+from conftest import repo_params
 from selfconf.robots import comau_smart3 as robot
 
-SCENE, ENV = SceneCfg(), EnvCfg()
+P = repo_params()
+SCENE, ENV = P.ch9.scene, P.ch9.env
 N_SUB = int(round(ENV.control_dt / ENV.physics_dt))
 
 

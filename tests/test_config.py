@@ -237,3 +237,70 @@ def test_the_repository_params_parse_unchanged_by_the_finite_rule(base):
 def test_real_joint_names_are_six_distinct_names(base, names):
     items = _items(_error(_set(base, "ch13.replay.real_joint_names", names)))
     assert "6 distinct names" in items["ch13.replay"], items
+
+
+# ---------------------------------------------------------------------------------------------
+# One source for every value: params.yaml holds them all, the schema none (issue "one home").
+#: The only fields that may be left out: keys that apply to some task motions only (None elsewhere).
+OPTIONAL_NONE = {"TaskCfg.target_speed", "TaskCfg.obstacle_area", "TaskCfg.obstacle_area_x", "TaskCfg.obstacle_height"}
+
+
+def _models():
+    import inspect
+
+    import selfconf.config as config
+
+    return [c for _, c in inspect.getmembers(config, inspect.isclass)
+            if issubclass(c, config.Strict) and c is not config.Strict and c.__module__ == config.__name__]
+
+
+def test_the_schema_holds_no_values():
+    """No field of a config model has a code default (a value lives in params.yaml only)."""
+    held = {f"{m.__name__}.{name}": f.default for m in _models() for name, f in m.model_fields.items()
+            if not f.is_required() and f"{m.__name__}.{name}" not in OPTIONAL_NONE}
+    assert not held, f"fields with a code default: {held}"
+    for name in OPTIONAL_NONE:
+        model, field = name.split(".")
+        assert next(m for m in _models() if m.__name__ == model).model_fields[field].default is None
+
+
+def test_every_key_is_written_in_params_yaml(base):
+    """Leaving any key out of params.yaml is an error that names it (every leaf of every section;
+    the ablation's variants are free mappings of ch9 keys)."""
+    leaves = []
+
+    def walk(node, path):
+        for k, v in node.items():
+            key = f"{path}.{k}" if path else k
+            if isinstance(v, dict) and v and key != "ch9_ablation.variants":
+                walk(v, key)
+            else:
+                leaves.append(key)
+
+    walk(base, "")
+    assert len(leaves) > 350
+    for leaf in leaves:
+        data = copy.deepcopy(base)
+        node, keys = data, leaf.split(".")
+        for k in keys[:-1]:
+            node = node[k]
+        del node[keys[-1]]
+        items = _items(_error(data))
+        if f"TaskCfg.{keys[-1]}" in OPTIONAL_NONE:  # needed by this case's motion: the case says so
+            assert f"{keys[-1]} is needed by" in items.get(".".join(keys[:-1]), ""), (leaf, items)
+        else:
+            assert items.get(leaf) == "Field required", (leaf, items)
+
+
+def test_task_keys_apply_to_their_motions_only(base):
+    items = _items(_error(_set(base, "ch9.cases.case1.target_speed", 0.15)))
+    assert "applies only to conveyor" in items["ch9.cases.case1"], items
+    case7 = {k: v for k, v in base["ch10"]["cases"]["case7"].items() if k != "obstacle_height"}
+    items = _items(_error(_set(base, "ch10.cases.case7", case7)))
+    assert "obstacle_height is needed by" in items["ch10.cases.case7"], items
+
+
+def test_ch12_naf_is_ch9_naf_with_its_own_buffer(base):
+    p = parse_params(base)
+    assert p.ch12.naf == p.ch9.naf.model_copy(update={"buffer_size": p.ch12.naf.buffer_size})
+    assert p.ch12.naf.buffer_size != p.ch9.naf.buffer_size

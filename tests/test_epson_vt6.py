@@ -6,10 +6,12 @@ import mujoco
 import numpy as np
 import pytest
 
-from selfconf.config import EnvCfg, SceneCfg
+from conftest import repo_params, with_
 from selfconf.robots import epson_vt6 as robot
 
-SCENE, ENV = robot.default_scene(), EnvCfg()
+P = repo_params()
+# the VT6 scene; the action bound widest (each joint's speed limit), so that the tests reach every speed
+SCENE, ENV = robot.default_scene(P.ch9.scene), with_(P.ch9.env, action_bound="speed_limits")
 N_SUB = int(round(ENV.control_dt / ENV.physics_dt))
 LIFT = np.array([0.0, 0.0, robot.PEDESTAL_HEIGHT])  # base frame -> world frame
 
@@ -115,7 +117,7 @@ def test_model_options_masses_and_gains(model):
     kv = model.actuator_gainprm[:, 0]
     np.testing.assert_allclose(kv, ENV.velocity_gain * robot.reflected_inertia(robot.build_mjcf(SCENE, ENV)))
     np.testing.assert_allclose(model.actuator_biasprm[:, 2], -kv)
-    assert robot.build_mjcf(SCENE, ENV) is robot.build_mjcf(robot.default_scene(), EnvCfg())  # cached
+    assert robot.build_mjcf(SCENE, ENV) is robot.build_mjcf(robot.default_scene(P.ch9.scene), with_(ENV))  # cached
 
 
 def test_home_pose_inside_limits():
@@ -235,7 +237,7 @@ def test_scene_geometry(model):
 
 def test_scenes_that_do_not_fit_the_vt6_are_rejected():
     with pytest.raises(ValueError, match="target_distance"):
-        robot.build_mjcf(SceneCfg(), ENV)  # the Comau's scene
+        robot.build_mjcf(P.ch9.scene, ENV)  # the Comau's scene
     with pytest.raises(ValueError, match="target_distance"):
         robot.check_scene(SCENE.model_copy(update={"line_x": 0.7}))
     with pytest.raises(ValueError, match="between the robot and the line"):
@@ -286,7 +288,7 @@ def test_collision_env_runs_with_the_vt6(monkeypatch, case):
     from selfconf.envs import collision_avoidance as ca
 
     monkeypatch.setattr(ca, "robot", robot)
-    env = ca.make_env(robot.scaled_task(ca.CASES[case]), robot.default_scene(), ENV, seed=0)
+    env = ca.make_env(robot.scaled_task({**P.ch9.cases, **P.ch10.cases}[case]), SCENE, ENV, P.ch9.reward, seed=0)
     ts = env.reset()
     np.testing.assert_allclose(ts.observation["p_e"], robot.home_ee_position(), atol=1e-9)
     rng = np.random.default_rng(0)

@@ -7,15 +7,17 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from selfconf.config import MPCCfg, RewardCfg, TeleopSceneCfg
+from conftest import repo_params, with_
 from selfconf.mpc.teleop_mpc import (ReferencePredictor, TeleopMPC, casadi_fk, ellipsoid,
                                      inflated_semi_axes, sphere_centres)
 from selfconf.robots import ur5
 
+P = repo_params()
+
 DT = 0.05
-SCENE = TeleopSceneCfg()
+SCENE = P.ch12.scene
 BOUND = "speed_limits"  # |u| <= the UR5's own speeds (ch12.env.action_bound; a number caps them)
-SPHERES = MPCCfg().spheres
+SPHERES = P.ch12.mpc.spheres
 QPSOLS = ("qpoases", "osqp")
 
 
@@ -170,7 +172,7 @@ def test_reference_predictor_is_exact_on_a_ramp():
 
 # ------------------------------------------------------------------------------------------ the MPC
 def _mpc(qpsol, **kw):
-    return TeleopMPC(MPCCfg(qpsol=qpsol, **kw), RewardCfg(), SCENE, DT, bound=BOUND)
+    return TeleopMPC(with_(P.ch12.mpc, qpsol=qpsol, **kw), P.ch12.reward, SCENE, DT, bound=BOUND)
 
 
 @pytest.mark.parametrize("qpsol", QPSOLS)
@@ -232,7 +234,7 @@ def test_qp_solvers_and_condensing_agree():
     target = np.array([0.3, 0.42, 0.0])
     us = []
     for qpsol, condensed in (("qpoases", True), ("qpoases", False), ("osqp", False)):
-        mpc = TeleopMPC(MPCCfg(qpsol=qpsol), RewardCfg(), SCENE, DT, condensed=condensed, bound=BOUND)
+        mpc = TeleopMPC(with_(P.ch12.mpc, qpsol=qpsol), P.ch12.reward, SCENE, DT, condensed=condensed, bound=BOUND)
         mpc.reset(q)
         qq = q.copy()
         for _ in range(5):
@@ -277,7 +279,7 @@ def test_infeasible_start_falls_back_without_raising(qpsol):
 def test_the_action_bound_of_the_task_bounds_the_mpc_too():
     """ch12.env.action_bound caps the MPC's u as it caps the DRL agent's action (D12.5): the plan
     keeps within it and a far target saturates it."""
-    mpc = TeleopMPC(MPCCfg(), RewardCfg(), SCENE, DT, bound=0.5)
+    mpc = TeleopMPC(P.ch12.mpc, P.ch12.reward, SCENE, DT, bound=0.5)
     np.testing.assert_array_equal(mpc.vmax, np.minimum(0.5, ur5.velocity_limits()))
     q = _ik(np.array([-0.35, 0.42, 0.0]), ur5.home_qpos())
     mpc.reset(q)
@@ -289,4 +291,4 @@ def test_the_action_bound_of_the_task_bounds_the_mpc_too():
         q = q + DT * u
     assert peak > 0.45  # the bound is what limits it
     with pytest.raises(ValueError, match="ch12.env.action_bound"):
-        TeleopMPC(MPCCfg(), RewardCfg(), SCENE, DT, bound="fast")
+        TeleopMPC(P.ch12.mpc, P.ch12.reward, SCENE, DT, bound="fast")

@@ -6,20 +6,22 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from selfconf.config import Ch12Cfg, OperatorCfg, TeleopSceneCfg
+from conftest import repo_params, with_
 from selfconf.teleop import operator as op
 
-SCENE = TeleopSceneCfg()
-SMALL = OperatorCfg(train_points=24_000, train_recordings=12, n_test=60, n_experiments=5, n_fast=60)
+P = repo_params()
+
+SCENE = P.ch12.scene
+SMALL = with_(P.ch12.operator, train_points=24_000, train_recordings=12, n_test=60, n_experiments=5, n_fast=60)
 STILL = SMALL.model_copy(update={"tremor_m": 0.0})  # no tremor: the motion alone
 N_IDLE = op.idle_steps(SMALL)
 #: The motion part of a training episode: 360 steps less the 5 s idle (Table 12.1, Sec 12.3).
-WINDOW = Ch12Cfg().env.n_steps - int(round(SMALL.idle_s / Ch12Cfg().env.control_dt))
+WINDOW = P.ch12.env.n_steps - int(round(SMALL.idle_s / P.ch12.env.control_dt))
 
 
 @pytest.fixture(scope="module")
 def full_sets():
-    return op.generate_sets(OperatorCfg(), SCENE)
+    return op.generate_sets(P.ch12.operator, SCENE)
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +49,7 @@ def _every_window_crosses(points, window):
 
 
 def test_full_sets_sizes_and_crossings(full_sets):
-    cfg = OperatorCfg()
+    cfg = P.ch12.operator
     assert set(full_sets) == {"train", "test", "experiments", "fast"}
     train = full_sets["train"]
     assert len(train) == cfg.train_recordings and sum(len(r) for r in train) == cfg.train_points == 447_500
@@ -63,7 +65,7 @@ def test_full_sets_sizes_and_crossings(full_sets):
 
 
 def test_full_sets_bounds_and_reach(full_sets):
-    b = np.asarray(OperatorCfg().bounds)
+    b = np.asarray(P.ch12.operator.bounds)
     pts = np.concatenate([t for s in full_sets.values() for t in s])
     assert np.all(pts >= b[:, 0]) and np.all(pts <= b[:, 1])
     assert np.linalg.norm(pts - op.SHOULDER, axis=1).max() <= op.REACH_M
@@ -170,12 +172,12 @@ def test_tremor_helper_exact():
     t = np.arange(200_000) / 20.0
     x = op._tremor(t, freqs, rng.uniform(0, 2 * np.pi, (3, op.N_TREMOR)), 0.002 * np.sqrt(2 / op.N_TREMOR))
     assert np.sqrt(np.mean(x ** 2, axis=0)) == pytest.approx(np.full(3, 0.002), rel=0.01)
-    assert np.abs(x).max() <= op.tremor_peak(OperatorCfg())
+    assert np.abs(x).max() <= op.tremor_peak(P.ch12.operator)
 
 
 def test_tremor_band_above_nyquist():
     with pytest.raises(ValueError, match="Nyquist"):
-        op.tremor_band(OperatorCfg(rate_hz=10.0))
+        op.tremor_band(with_(P.ch12.operator, rate_hz=10.0))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -199,12 +201,12 @@ def test_deterministic_and_independent(small_sets):
 
 
 def test_train_lengths_exact_sum():
-    cfg = OperatorCfg(train_points=10_007, train_recordings=7)
+    cfg = with_(P.ch12.operator, train_points=10_007, train_recordings=7)
     lengths = op.train_lengths(cfg)
     assert lengths.sum() == 10_007 and len(lengths) == 7 and lengths.min() > op.idle_steps(cfg)
     assert np.array_equal(lengths, op.train_lengths(cfg))
     with pytest.raises(ValueError, match="idle"):
-        op.train_lengths(OperatorCfg(train_points=500, train_recordings=10))
+        op.train_lengths(with_(P.ch12.operator, train_points=500, train_recordings=10))
 
 
 def test_generate_trajectory_errors():

@@ -8,10 +8,13 @@ import sys
 import numpy as np
 import pytest
 
-from selfconf.config import PlannerCfg, load_params
+from conftest import repo_params, with_
+from selfconf.config import load_params
 from selfconf.planning import hybrid, protocol, sbl, study
 from selfconf.planning.kinematics import KinematicModel
 from selfconf.robots import comau_smart3 as robot
+
+P = repo_params()
 
 P = load_params()
 XML = robot.build_mjcf(P.ch9.scene, P.ch9.env)
@@ -192,7 +195,7 @@ def test_run_episodes_indices_and_determinism():
 
 def test_planner_config_rejects_bad_values():
     with pytest.raises(ValueError):
-        PlannerCfg(speed_scale=1.5)
+        with_(P.ch11.planner, speed_scale=1.5)
 
 
 def _protocol_params(tmp_path, n_reps: int, shards) -> object:

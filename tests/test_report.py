@@ -8,10 +8,13 @@ from pathlib import Path
 import pytest
 import yaml
 
-from selfconf.config import ComauPlanarCfg, ReportCfg, load_params
+from conftest import repo_params, with_
+from selfconf.config import ReportCfg, load_params
 from selfconf.io import write_json
 from selfconf.report import thesis_tables, verdicts_ch5
 from selfconf.report.claims import VERDICTS, Metrics, evaluate, load_evaluators
+
+P = repo_params()
 
 ROOT = Path(__file__).resolve().parents[1]
 CLAIMS = ROOT / "data/reference/claims.yaml"
@@ -21,7 +24,7 @@ SHARED_CLAIMS = Path(__file__).resolve().parents[2] / "shared/replication/claims
 
 @pytest.fixture(scope="module")
 def cfg() -> ReportCfg:
-    return ReportCfg(reference=str(THESIS_VALUES), claims=str(CLAIMS), output="thesis_tables.md")
+    return with_(P.report, reference=str(THESIS_VALUES), claims=str(CLAIMS), output="thesis_tables.md")
 
 
 @pytest.fixture(scope="module")
@@ -336,8 +339,8 @@ def test_table_10_percentages_follow_eqs_10_1_10_2(tv):
 
 
 def test_parameter_tables_match_config(tv):
-    assert tv["table_A_1"]["gamma"] == ComauPlanarCfg().gamma
-    assert tv["table_A_1"]["link_lengths_m"] == ComauPlanarCfg().l
+    assert tv["table_A_1"]["gamma"] == P.ch5.comau.robot.gamma
+    assert tv["table_A_1"]["link_lengths_m"] == P.ch5.comau.robot.l
     p = load_params(ROOT / "params.yaml").ch5
     for table, case in (("table_5_2", p.vga), ("table_5_3", p.comau)):
         for s in ("dec", "cen"):

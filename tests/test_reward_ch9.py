@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from selfconf.config import RewardCfg
+from conftest import repo_params
 from selfconf.envs.reward import huber, obstacle_term, reward, reward_terms
 
-CFG = RewardCfg()  # Table 9.1
+CFG = repo_params().ch9.reward  # Table 9.1
 
 
-def test_table_9_1_defaults():
+def test_params_yaml_holds_table_9_1():
     assert (CFG.c1, CFG.c2, CFG.c3, CFG.delta, CFG.p, CFG.d_ref, CFG.k_r) == (1000, 200, 60, 0.1, 8, 0.2, 2)
 
 

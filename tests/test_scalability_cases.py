@@ -6,14 +6,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from selfconf.config import EnvCfg, SceneCfg
-from selfconf.envs.collision_avoidance import CASES, make_env
+from conftest import repo_params, with_
+from selfconf.envs.collision_avoidance import make_env
 
-SCENE, ENV = SceneCfg(), EnvCfg(n_steps=200)
+P = repo_params()
+CASES = P.ch10.cases
+SCENE, ENV, REWARD = P.ch9.scene, with_(P.ch9.env, n_steps=200), P.ch9.reward
 
 
 def _run(case, seed=0, steps=200):
-    env = make_env(CASES[case], SCENE, ENV, seed=seed)
+    env = make_env(CASES[case], SCENE, ENV, REWARD, seed=seed)
     ts = env.reset()
     targets, obstacles, speeds = [ts.observation["p_target"]], [ts.observation["p_obstacle"]], []
     for _ in range(steps):
@@ -66,5 +68,5 @@ def test_same_seed_same_scenario(case):
 
 
 def test_transfer_keeps_the_observation_space():
-    shapes = {case: make_env(CASES[case], SCENE, ENV, seed=0).observation_spec() for case in CASES}
+    shapes = {case: make_env(CASES[case], SCENE, ENV, REWARD, seed=0).observation_spec() for case in CASES}
     assert len({tuple((k, v.shape) for k, v in s.items()) for s in shapes.values()}) == 1

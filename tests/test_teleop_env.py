@@ -9,14 +9,19 @@ import mujoco
 import numpy as np
 import pytest
 
-from selfconf.config import EnvCfg, RewardCfg, TeleopSceneCfg, load_params
+from conftest import repo_params, with_
+from selfconf.config import load_params
 from selfconf.envs import reward as reward_mod
 from selfconf.envs import teleoperation as tel
 from selfconf.robots import ur5
 from selfconf.teleop.rewards import quadratic_reward, tracking_reward
 
-SCENE, ENV = TeleopSceneCfg(), EnvCfg()
-REWARD = RewardCfg(d_ref=0.1)
+P = repo_params()
+
+# Chapter 12's scene and reward; the action bound widest (the UR5's own speeds), so that the tests
+# reach every joint speed
+SCENE, ENV = P.ch12.scene, with_(P.ch12.env, action_bound="speed_limits")
+REWARD = P.ch12.reward
 
 
 @pytest.fixture(scope="module")

@@ -6,11 +6,13 @@ import numpy as np
 import pytest
 import yaml
 
-from conftest import ROOT
+from conftest import ROOT, repo_params
 from selfconf.io import write_json
 from selfconf.report import verdicts_ch6
 from selfconf.report.claims import Metrics, evaluate, load_evaluators
 from selfconf.report.summary_ch6 import learn_metrics, trend
+
+P = repo_params()
 
 SPECS = {c["id"]: c for c in yaml.safe_load((ROOT / "data/reference/claims.yaml").read_text())["part_II_motion_control"]}
 
@@ -101,7 +103,7 @@ def test_break_even_cost_and_its_scale_sensitivity():
 
     terms = {"decentralized": {"r_tau": 0.35, "r_e": 0.004, "r_ed": 0.019, "r_edd": 0.32},
              "centralized": {"r_tau": 0.35, "r_e": 0.012, "r_ed": 0.019, "r_edd": 0.02}}
-    be = break_even_costs(terms, SwitchingRewardCfg())
+    be = break_even_costs(terms, P.ch6.reward)
     assert be["break_even_cost"] == pytest.approx(500 * -0.008 + 100 * 0.30)  # c2, c4 of (6.17)
     s = be["scale_sensitivity"]["edd_scale"]
     assert s["1"] == pytest.approx(be["break_even_cost"])

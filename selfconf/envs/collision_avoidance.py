@@ -45,7 +45,7 @@ from dm_control import mujoco as dm_mujoco
 from dm_control.rl import control
 from dm_env import specs
 
-from selfconf.config import EnvCfg, RewardCfg, SceneCfg, TaskCfg
+from selfconf.config import EnvCfg, Params, RewardCfg, SceneCfg, TaskCfg
 from selfconf.envs import reward as reward_mod
 from selfconf.envs.actions import action_bound
 from selfconf.envs.seeding import SeededTask
@@ -58,18 +58,6 @@ OBSERVATION_SIZES = (6, 6, 3, 3, 3, 1)
 DISTANCE_CAP = 10.0
 #: The per-step quantities kept in ``last_info`` (the training code logs them).
 INFO_KEYS = ("d_target", "d_obstacle", "collision", "R_T", "R_A", "R_O", "reward")
-
-#: The thesis cases of Sec 9.4 (``params.yaml`` ch9.cases holds the same) and Sec 10.2 (ch10.cases).
-CASES = {
-    "case1": TaskCfg(target="fixed", obstacle="deterministic"),
-    "case2": TaskCfg(target="fixed", obstacle="random"),
-    "case3": TaskCfg(target="random", obstacle="deterministic"),
-    "case4": TaskCfg(target="random", obstacle="random"),
-    "case5": TaskCfg(target="conveyor", obstacle="random"),
-    "case6": TaskCfg(target="random", obstacle="random_plane"),
-    "case7": TaskCfg(target="random", obstacle="random_3d"),
-}
-
 
 class Physics(dm_mujoco.Physics):
     """The scene's MuJoCo physics with the geometric queries of the task (no reward logic)."""
@@ -172,15 +160,17 @@ class CollisionAvoidance(SeededTask):
         self._region_obstacle = task.obstacle in ("random_plane", "random_3d")
         if self._region_obstacle and mot.p_stop + mot.p_reverse > 1.0:
             raise ValueError(f"obstacle_motion: p_stop + p_reverse = {mot.p_stop + mot.p_reverse} > 1")
-        ax, ay = task.obstacle_area
-        self._region_lo = np.array([task.obstacle_area_x - 0.5 * ax, -0.5 * ay, scene.path_z])
-        self._region_hi = np.array([task.obstacle_area_x + 0.5 * ax, 0.5 * ay, scene.path_z])
-        if task.obstacle == "random_3d":
-            self._region_lo[2], self._region_hi[2] = task.obstacle_height
+        self._region_lo = self._region_hi = None
+        if self._region_obstacle:
+            ax, ay = task.obstacle_area
+            self._region_lo = np.array([task.obstacle_area_x - 0.5 * ax, -0.5 * ay, scene.path_z])
+            self._region_hi = np.array([task.obstacle_area_x + 0.5 * ax, 0.5 * ay, scene.path_z])
+            if task.obstacle == "random_3d":
+                self._region_lo[2], self._region_hi[2] = task.obstacle_height
         self._region_dims = 3 if task.obstacle == "random_3d" else 2
         self._obs_vec = np.zeros(3)
         self._conveyor = task.target == "conveyor"
-        self._target_step = task.target_speed * env.control_dt
+        self._target_step = task.target_speed * env.control_dt if self._conveyor else 0.0
         self._target_pos = np.zeros(3)
         self._target_dir = 1.0
         self._obs_pos = np.array([scene.path_x, self._path_lo, scene.path_z])
@@ -365,8 +355,8 @@ class CollisionAvoidance(SeededTask):
         return self._reward
 
 
-def make_env(task: TaskCfg, scene: SceneCfg = SceneCfg(), env: EnvCfg = EnvCfg(),
-             reward: RewardCfg = RewardCfg(), seed: int | None = 0) -> control.Environment:
+def make_env(task: TaskCfg, scene: SceneCfg, env: EnvCfg, reward: RewardCfg,
+             seed: int | None = 0) -> control.Environment:
     """The dm_control environment of one case: ``EnvCfg.n_steps`` control steps per episode."""
     physics = Physics.from_xml_string(robot.build_mjcf(scene, env))
     physics.set_velocity_gain(env.velocity_gain)
@@ -378,30 +368,11 @@ def make_env(task: TaskCfg, scene: SceneCfg = SceneCfg(), env: EnvCfg = EnvCfg()
     return control.Environment(physics, ca, time_limit=time_limit, n_sub_steps=n_sub)
 
 
-def _case(name: str, seed, scene, env, reward, random_init):
-    task = CASES[name].model_copy(update={"random_init": random_init})
-    return make_env(task, scene, env, reward, seed)
-
-
-def case1(seed: int | None = 0, scene: SceneCfg = SceneCfg(), env: EnvCfg = EnvCfg(),
-          reward: RewardCfg = RewardCfg(), random_init: bool = False) -> control.Environment:
-    """Case 1: fixed target, obstacle back and forth."""
-    return _case("case1", seed, scene, env, reward, random_init)
-
-
-def case2(seed: int | None = 0, scene: SceneCfg = SceneCfg(), env: EnvCfg = EnvCfg(),
-          reward: RewardCfg = RewardCfg(), random_init: bool = False) -> control.Environment:
-    """Case 2: fixed target, randomly moving obstacle (``random_init``: Sec 9.4's variant)."""
-    return _case("case2", seed, scene, env, reward, random_init)
-
-
-def case3(seed: int | None = 0, scene: SceneCfg = SceneCfg(), env: EnvCfg = EnvCfg(),
-          reward: RewardCfg = RewardCfg(), random_init: bool = False) -> control.Environment:
-    """Case 3: random target, obstacle back and forth."""
-    return _case("case3", seed, scene, env, reward, random_init)
-
-
-def case4(seed: int | None = 0, scene: SceneCfg = SceneCfg(), env: EnvCfg = EnvCfg(),
-          reward: RewardCfg = RewardCfg(), random_init: bool = False) -> control.Environment:
-    """Case 4: random target, randomly moving obstacle (``random_init``: Sec 9.4's variant)."""
-    return _case("case4", seed, scene, env, reward, random_init)
+def load(case: str, p: Params, seed: int | None = 0) -> control.Environment:
+    """A thesis case by name, as ``dm_control.suite.load``: ``case1`` ... ``case4`` (and their
+    ``_random_init`` variants) of ``ch9.cases``, ``case5`` ... ``case7`` of ``ch10.cases``, in
+    Chapter 9's scene, timing and reward (``p``: :func:`selfconf.config.load_params`)."""
+    cases = {**p.ch9.cases, **p.ch10.cases}
+    if case not in cases:
+        raise KeyError(f"no case {case!r}: ch9.cases and ch10.cases have {sorted(cases)}")
+    return make_env(cases[case], p.ch9.scene, p.ch9.env, p.ch9.reward, seed)

@@ -99,8 +99,8 @@ class DmControlGym(gym.Env):
             close()
 
 
-def make_gym_env(task: TaskCfg, scene: SceneCfg = SceneCfg(), env: EnvCfg = EnvCfg(),
-                 reward: RewardCfg = RewardCfg(), seed: int | None = 0) -> DmControlGym:
+def make_gym_env(task: TaskCfg, scene: SceneCfg, env: EnvCfg, reward: RewardCfg,
+                 seed: int | None = 0) -> DmControlGym:
     """The collision-avoidance task of Chapter 9 as a Gymnasium environment."""
     from selfconf.envs.collision_avoidance import make_env
 

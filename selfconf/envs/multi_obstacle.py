@@ -89,6 +89,8 @@ class TwoObstacles(WeldTarget, ca.CollisionAvoidance):
         if task.target == "conveyor":
             raise ValueError("the two-obstacle scenes take a fixed or random target (or the weld target)")
         super().__init__(task, scene, env, reward, random)
+        if task.obstacle_area is None:
+            raise ValueError("the second obstacle moves in the case's obstacle_area: take a random_plane or random_3d case")
         self.obstacle2 = obstacle2
         self.weld = weld
         self._weld = None if weld is None else WeldSequence(weld_points(scene, weld), weld.tolerance)

@@ -159,9 +159,8 @@ class Teleoperation(SeededTask):
         return self._reward
 
 
-def make_env(reference_fn: ReferenceFn, n_steps: int, scene: TeleopSceneCfg = TeleopSceneCfg(),
-             env: EnvCfg = EnvCfg(), reward: RewardCfg = RewardCfg(d_ref=0.1),
-             seed: int | None = 0) -> control.Environment:
+def make_env(reference_fn: ReferenceFn, n_steps: int, scene: TeleopSceneCfg, env: EnvCfg,
+             reward: RewardCfg, seed: int | None = 0) -> control.Environment:
     """The dm_control environment: episodes of ``n_steps`` control steps, each playing
     ``reference_fn(task.random)``."""
     physics = TeleopPhysics.from_xml_string(ur5.build_mjcf(scene, env))
@@ -172,8 +171,8 @@ def make_env(reference_fn: ReferenceFn, n_steps: int, scene: TeleopSceneCfg = Te
     return control.Environment(physics, task, time_limit=time_limit, n_sub_steps=n_sub)
 
 
-def make_gym_env(reference_fn: ReferenceFn, n_steps: int, scene: TeleopSceneCfg = TeleopSceneCfg(),
-                 env: EnvCfg = EnvCfg(), reward: RewardCfg = RewardCfg(d_ref=0.1), seed: int | None = 0):
+def make_gym_env(reference_fn: ReferenceFn, n_steps: int, scene: TeleopSceneCfg, env: EnvCfg,
+                 reward: RewardCfg, seed: int | None = 0):
     """The Gymnasium view (flattened (12.1), float32) for stable-baselines3."""
     from selfconf.envs.gym_adapter import DmControlGym
 

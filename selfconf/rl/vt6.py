@@ -33,7 +33,7 @@ def make_env(p: Params, seed: int, *, weld: bool = False, n_steps: int | None = 
     from selfconf.envs import vt6
     from selfconf.robots import epson_vt6
 
-    return vt6.make_env(task(p), epson_vt6.default_scene(), p.ch9.env, p.ch9.reward,
+    return vt6.make_env(task(p), epson_vt6.default_scene(p.ch9.scene), p.ch9.env, p.ch9.reward,
                         p.ch13.weld if weld else None, seed, n_steps)
 
 

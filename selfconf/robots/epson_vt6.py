@@ -6,7 +6,7 @@ V-Rep, mirrored on the real arm). This module mirrors the public API of
 site / body names, ``home_qpos``, ``home_ee_position``, ``line_centre``, ``obstacle_path``,
 ``check_scene``, ``reflected_inertia``), so that :mod:`selfconf.envs.collision_avoidance` can run
 the VT6 by swapping its ``robot`` module and passing :func:`default_scene` (the Comau's
-``SceneCfg()`` is out of the VT6's reach and is rejected by :func:`check_scene`).
+``ch9.scene`` is out of the VT6's reach and is rejected by :func:`check_scene`).
 
 Kinematics: exactly the standard-DH table ``DH`` (a, alpha, d, theta offset)
 ----------------------------------------------------------------------------
@@ -240,7 +240,7 @@ def shoulder_height() -> float:
 # ---------------------------------------------------------------------------------------------
 # The scene of Sec 9.3 scaled to the VT6
 # ---------------------------------------------------------------------------------------------
-def default_scene() -> SceneCfg:
+def default_scene(base: SceneCfg) -> SceneCfg:
     """The Sec 9.3 scene scaled to the VT6's reach (ours; the Comau's in parentheses).
 
     The lengths scale by about 0.63 (the arms' a2 + d4 ratio, 0.82 / 1.31): line 1.4 x 0.25 m
@@ -248,11 +248,12 @@ def default_scene() -> SceneCfg:
     at x = 0.35 m, 0.25 m in front of the shoulder (0.40), 0.075 m above the line (0.175; lower here so that the home pose clears the
     sphere by 0.04 m), obstacle radius 0.13 m (0.25). Kept from the thesis: the line height
     0.875 m (the pedestal sets the shoulder under it) and the obstacle speed 0.2 m/s. The fixed
-    target is 0.34 m from the home end-effector (0.60).
+    target is 0.34 m from the home end-effector (0.60). The obstacle's random motion and its
+    contacts are ``base``'s (Chapter 9's scene, ``ch9.scene``).
     """
-    return SceneCfg(line_width=1.4, line_depth=0.25, line_height=0.875, line_x=0.55,
-                    target_distance=0.34, obstacle_radius=0.13, obstacle_speed=0.2,
-                    path_length=1.4, path_x=0.35, path_z=0.95)
+    return base.model_copy(update=dict(line_width=1.4, line_depth=0.25, line_height=0.875, line_x=0.55,
+                                       target_distance=0.34, obstacle_radius=0.13, obstacle_speed=0.2,
+                                       path_length=1.4, path_x=0.35, path_z=0.95))
 
 
 def scaled_task(task: TaskCfg) -> TaskCfg:
@@ -263,8 +264,8 @@ def scaled_task(task: TaskCfg) -> TaskCfg:
     the path); the volume's heights (1.05, 1.55) m, from the path height up, become (0.95, 1.25) m
     (ours, scaled as :func:`default_scene`). The rest of ``task`` is kept.
     """
-    return task.model_copy(update={"obstacle_area": (0.45, 0.8), "obstacle_area_x": 0.5,
-                                   "obstacle_height": (0.95, 1.25)})
+    scaled = {"obstacle_area": (0.45, 0.8), "obstacle_area_x": 0.5, "obstacle_height": (0.95, 1.25)}
+    return task.model_copy(update={k: v for k, v in scaled.items() if getattr(task, k) is not None})
 
 
 def _xyz(p) -> str:
@@ -291,7 +292,7 @@ def check_scene(scene: SceneCfg, tol: float = 0.01, reach_margin: float = 0.05) 
             f"scene: the line centre ({scene.line_x}, 0, {scene.line_height}) is {d:.3f} m from the "
             f"home end-effector {_xyz(home)}; Sec 9.4 asks for "
             f"target_distance={scene.target_distance} m (+-{tol}): change line_x or target_distance "
-            f"(the Epson VT6 needs its own scene: selfconf.robots.epson_vt6.default_scene())")
+            f"(the Epson VT6 needs its own scene: selfconf.robots.epson_vt6.default_scene(ch9.scene))")
     near_edge = scene.line_x - 0.5 * scene.line_depth
     if not (A1 < scene.path_x < near_edge + scene.obstacle_radius):
         raise ValueError(f"scene: path_x={scene.path_x} is not between the robot and the line "
