@@ -289,3 +289,12 @@ def test_physics_pickles_and_copies_with_its_velocity_loop():
         ph.update_velocity_gains()
         np.testing.assert_allclose(ph.model.actuator_gainprm[:, 0],
                                    env.physics.velocity_loop.update(env.physics.data.ptr))
+
+
+def test_load_builds_a_thesis_case_by_name_from_params():
+    env = ca.load("case3", P, seed=11)
+    ref = ca.make_env(P.ch9.cases["case3"], P.ch9.scene, P.ch9.env, P.ch9.reward, seed=11)
+    np.testing.assert_array_equal(env.reset().observation["p_target"], ref.reset().observation["p_target"])
+    assert ca.load("case7", P).task.cfg == P.ch10.cases["case7"]
+    with pytest.raises(KeyError, match="no case 'case9'.*case1"):
+        ca.load("case9", P)
