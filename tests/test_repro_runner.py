@@ -156,13 +156,20 @@ def test_verify_rederives_downstream_of_training_byte_for_byte(project):
     assert stale.returncode == 1 and "2 training stage(s) differ from dvc.lock" in stale.stderr, stale.stderr
 
 
+def _interruptible():
+    """SIGINT as in a terminal: a test run started in the background of a non-interactive shell
+    (`pytest ... &`) inherits SIGINT ignored, and Python keeps an ignored SIGINT ignored."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize("backend", ["local", "ray"])
 def test_ctrl_c_stops_the_runs_with_one_line(project, backend):
     text = (project / "dvc.yaml").read_text().replace(
         "p.Path('models/s${item.seed}.bin')", "__import__('time').sleep(120) or p.Path('models/s${item.seed}.bin')")
     (project / "dvc.yaml").write_text(text)
     proc = subprocess.Popen([sys.executable, "pipeline/repro.py", "--jobs", "2", "--no-push", "--backend", backend], cwd=project, env=_env(),
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            preexec_fn=_interruptible)
     deadline = time.time() + 300  # hang guards only: a loaded 2-core machine needs minutes to plan and stop
     log = project / "data" / "logs" / "train_1.log"
     while time.time() < deadline and not (log.exists() and (backend == "local" or "[ray] attempt" in log.read_text())):
