@@ -219,6 +219,7 @@ stages:
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/rl/runs.py
     params:
       - ch5.comau.robot
       - ch5.comau.control
@@ -267,6 +268,7 @@ stages:
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/rl/runs.py
     params:
       - ch5.comau.robot
       - ch5.comau.control
@@ -319,6 +321,7 @@ stages:
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/rl/runs.py
     params:
       - ch5.comau
       - ch6
@@ -391,6 +394,8 @@ stages:
       - selfconf/errors.py
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
+      - selfconf/rl/avoidance.py
+      - selfconf/rl/runs.py
     params:
       - ch9.seeds
       - ch9.episodes
@@ -434,6 +439,8 @@ stages:
       - selfconf/rl/__init__.py
       - selfconf/rl/noise.py
       - selfconf/robots/__init__.py
+      - selfconf/rl/avoidance.py
+      - selfconf/rl/runs.py
     params:
       - ch9.episodes
       - ch9.reward
@@ -528,6 +535,8 @@ stages:
       - selfconf/errors.py
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
+      - selfconf/rl/avoidance.py
+      - selfconf/rl/runs.py
     params:
       - ch9.episodes
       - ch9.reward
@@ -587,6 +596,8 @@ stages:
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
       - selfconf/report/markdown.py
+      - selfconf/rl/avoidance.py
+      - selfconf/rl/runs.py
     params:
       - ch9_ablation
       - ch9.episodes
@@ -626,6 +637,8 @@ stages:
       - selfconf/rl/noise.py
       - selfconf/rl/policies.py
       - selfconf/robots/__init__.py
+      - selfconf/rl/avoidance.py
+      - selfconf/rl/runs.py
     params:
       - ch9.eval.seed_offset
     outs:
@@ -662,6 +675,8 @@ stages:
       - selfconf/io.py
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
+      - selfconf/rl/avoidance.py
+      - selfconf/rl/runs.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -707,6 +722,8 @@ stages:
       - selfconf/io.py
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
+      - selfconf/rl/avoidance.py
+      - selfconf/rl/runs.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -751,6 +768,8 @@ stages:
       - selfconf/io.py
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
+      - selfconf/rl/avoidance.py
+      - selfconf/rl/runs.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -798,6 +817,8 @@ stages:
       - selfconf/rl/transfer.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/rl/avoidance.py
+      - selfconf/rl/runs.py
     params:
       - ch9.seeds
       - ch10
@@ -846,6 +867,7 @@ stages:
       - selfconf/rl/__init__.py
       - selfconf/rl/evaluation.py
       - selfconf/robots/__init__.py
+      - selfconf/rl/runs.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -900,6 +922,7 @@ stages:
       - selfconf/rl/evaluation.py
       - selfconf/rl/noise.py
       - selfconf/robots/__init__.py
+      - selfconf/rl/runs.py
     params:
       - ch9.scene
       - ch9.env
@@ -944,6 +967,7 @@ stages:
       - selfconf/rl/evaluation.py
       - selfconf/rl/noise.py
       - selfconf/robots/__init__.py
+      - selfconf/rl/runs.py
     params:
       - ch9.scene
       - ch9.env
@@ -994,6 +1018,7 @@ stages:
       - selfconf/rl/training.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/rl/runs.py
     params:
       - ch9.scene
       - ch9.env.control_dt
@@ -1049,6 +1074,7 @@ stages:
       - selfconf/teleop/__init__.py
       - selfconf/teleop/rewards.py
       - selfconf/teleop/training.py
+      - selfconf/rl/runs.py
     params:
       - ch12.operator
       - ch12.scene
@@ -1094,6 +1120,7 @@ stages:
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
       - selfconf/teleop/__init__.py
+      - selfconf/rl/runs.py
     params:
       - ch12.episodes
       - ch12.resume_every
@@ -1141,6 +1168,7 @@ stages:
       - selfconf/robots/comau_smart3.py
       - selfconf/teleop/__init__.py
       - selfconf/teleop/operator.py
+      - selfconf/rl/runs.py
     params:
       - ch12.reward
       - ch12.env
@@ -1187,6 +1215,7 @@ stages:
       - selfconf/robots/comau_smart3.py
       - selfconf/teleop/__init__.py
       - selfconf/teleop/operator.py
+      - selfconf/rl/runs.py
     params:
       - ch12.reward
       - ch12.env
@@ -1240,6 +1269,7 @@ stages:
       - selfconf/teleop/operator.py
       - selfconf/teleop/rewards.py
       - selfconf/teleop/training.py
+      - selfconf/rl/runs.py
     params:
       - ch12.seeds
       - ch12.eval
@@ -1287,15 +1317,19 @@ stages:
       - selfconf/rl/__init__.py
       - selfconf/rl/evaluation.py
       - selfconf/robots/__init__.py
+      - selfconf/rl/runs.py
     params:
       - ch9.reward
       - ch9.env
-      - ch9.naf
+      - ch9.scene
       - ch10.cases
       - ch13.episodes
       - ch13.seed
       - ch13.resume_every
       - ch13.case
+      - ch13.naf
+      - ch13.scene
+      - ch13.area
     outs:
       - ${data_dir}/ch13/train/vt6_s${ch13.seed}:
           cache: false
@@ -1336,10 +1370,11 @@ stages:
       - selfconf/robots/comau_smart3.py
       - selfconf/teleop/__init__.py
       - selfconf/teleop/bags.py
+      - selfconf/rl/runs.py
     params:
       - ch9.env
       - ch9.reward
-      - ch9.naf
+      - ch9.scene
       - ch10.cases
       - ch11.planner
       - ch11.hold_steps
@@ -1396,8 +1431,10 @@ stages:
       - selfconf/robots/ur5.py
       - selfconf/teleop/__init__.py
       - selfconf/teleop/bags.py
+      - selfconf/rl/runs.py
     params:
       - ch9.env
+      - ch9.scene
       - ch13
       - figures_dir
       - metrics_dir
@@ -1458,6 +1495,8 @@ stages:
       - selfconf/rl/training.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/rl/avoidance.py
+      - selfconf/rl/runs.py
     params:
       - report
       - metrics_dir

@@ -234,6 +234,19 @@ ch13:                      # Chapter 13: the Epson VT6 (Table 13.1) and the repl
   seed: 0
   resume_every: 50
   case: case6              # the VT6 task: Case 6's random target and planar obstacle, scaled to the VT6 (ours)
+  naf: *ch9_naf            # Chapter 9's NAF (Sec 13.2); reward and episodes: ch9's
+  scene:                   # ours: Sec 9.3's scene scaled to the VT6's reach, lengths x0.63 (the arms' a2 + d4, 0.82 / 1.31; the Comau's in parentheses); obstacle motion and contacts: ch9.scene's
+    line_width: 1.4        # (2.25)
+    line_depth: 0.25       # (0.4)
+    line_height: 0.875     # kept: the pedestal sets the shoulder under it
+    line_x: 0.55           # line centre 0.45 m in front of the shoulder (0.80)
+    target_distance: 0.34  # fixed target from the home end-effector (0.60)
+    obstacle_radius: 0.13  # (0.25)
+    obstacle_speed: 0.2    # kept
+    path_length: 1.4       # (2.25)
+    path_x: 0.35           # 0.25 m in front of the shoulder (0.40)
+    path_z: 0.95           # 0.075 m above the line (0.175): lower, so that the home pose clears the sphere by 0.04 m
+  area: {obstacle_area: [0.45, 0.8], obstacle_area_x: 0.5, obstacle_height: [0.95, 1.25]}   # ours: Chapter 10's 1.3 x 0.75 m at x = 0.8 m and heights (1.05, 1.55) m, scaled as the scene
   epsilon: 0.10            # ours: Sec 11.4's 0.16 m scaled with the VT6 scene (x0.63); planner and hold-off: ch11
   weld: {n_points: 8, radius: 0.08, tolerance: 0.03, n_steps: 900, n_runs: 1, seed_offset: 31000,
          obstacle2_motion: deterministic}   # ours, as ch11.weld

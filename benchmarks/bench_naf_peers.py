@@ -55,7 +55,8 @@ if str(ROOT) not in sys.path:
 from selfconf.config import load_params  # noqa: E402
 from selfconf.rl import NAF  # noqa: E402
 from selfconf.rl.noise import DecayingOUNoise  # noqa: E402
-from selfconf.rl.training import EpisodeSeeding, make_agent, make_gym  # noqa: E402
+from selfconf.rl.avoidance import make_gym  # noqa: E402
+from selfconf.rl.training import EpisodeSeeding, make_naf  # noqa: E402
 
 ALGOS = ("NAF", "DDPG", "TD3", "pfrl_NAF")
 TASKS = ("pendulum", "case4")
@@ -129,7 +130,7 @@ def run_sb3(algo: str, setup: dict, seed: int, eval_episodes: int) -> dict:
     env = EpisodeSeeding(setup["make_env"](seed), seed)
     action_dim = int(np.prod(env.action_space.shape))
     if algo == "NAF" and "cfg" in setup:
-        model = make_agent(setup["cfg"], env, seed)  # exactly the Chapter 9 training's agent
+        model = make_naf(setup["cfg"].naf, env, seed)  # exactly the Chapter 9 training's agent
     else:
         common = dict(
             learning_rate=setup["learning_rate"], buffer_size=setup["buffer_size"],

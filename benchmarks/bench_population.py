@@ -19,7 +19,8 @@ import torch
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from selfconf.config import load_params
-from selfconf.rl.training import make_gym, make_naf
+from selfconf.rl.avoidance import make_gym
+from selfconf.rl.training import make_naf
 
 
 def steps_per_second(cfg, k: int, steps: int) -> float:

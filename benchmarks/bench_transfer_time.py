@@ -32,7 +32,8 @@ if str(ROOT) not in sys.path:
 
 from selfconf.config import load_params  # noqa: E402
 from selfconf.rl import transfer as T  # noqa: E402
-from selfconf.rl.training import EpisodeSeeding, make_agent, make_gym  # noqa: E402
+from selfconf.rl.avoidance import make_gym  # noqa: E402
+from selfconf.rl.training import EpisodeSeeding, make_naf  # noqa: E402
 
 RESULTS = ROOT / "benchmarks" / "results" / "transfer_time.json"
 
@@ -52,7 +53,7 @@ def _random_fill(model, n: int, seed: int) -> None:
 def run(p, mode: str, seed: int, episodes: int, fill: int) -> dict:
     cfg = T.transfer_config(p, mode)
     env = EpisodeSeeding(make_gym(cfg, cfg.cases[p.ch10.table_10_1.target], seed), seed)
-    model = make_agent(cfg, env, seed)
+    model = make_naf(cfg.naf, env, seed)
     source = ROOT / p.data_dir / "ch9" / "models" / f"{p.ch10.table_10_1.source}_s{seed}" / "replay_buffer.pkl"
     transferred = 0
     t_load = time.perf_counter()

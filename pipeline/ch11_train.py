@@ -12,7 +12,8 @@ import argparse
 
 from selfconf.config import load_params
 from selfconf.errors import run_main
-from selfconf.planning.scenarios import train_case_c
+from selfconf.planning.scenarios import case_c_spec
+from selfconf.rl import runs
 
 
 def main(argv=None):
@@ -20,7 +21,7 @@ def main(argv=None):
     ap.add_argument("--params", default="params.yaml")
     ap.add_argument("--seed", type=int, required=True)
     args = ap.parse_args(argv)
-    train_case_c(load_params(args.params), args.seed)
+    runs.train(case_c_spec(load_params(args.params), args.seed))
 
 
 if __name__ == "__main__":

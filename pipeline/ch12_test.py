@@ -16,14 +16,15 @@ from selfconf.errors import run_main
 from selfconf.io import write_json
 from selfconf.rl.training import WEIGHTS
 from selfconf.teleop.bags import read_set
-from selfconf.teleop.training import load_policy, operator_dir, policy_controller, run_paths, test_policy
+from selfconf.rl.runs import greedy
+from selfconf.teleop.training import load_policy, operator_dir, run_paths, test_policy
 
 
 def main(argv=None):
     p, seed = parse(__doc__, argv)
     paths = run_paths(p.data_dir, seed)
     references = read_set(operator_dir(p.data_dir, "test"), p.ch12.operator)[:p.ch12.eval.n_test]
-    act = policy_controller(load_policy(p.ch12, paths.train / WEIGHTS, seed))
+    act = greedy(load_policy(p.ch12, paths.train / WEIGHTS, seed))
     write_json(paths.eval, {"seed": seed, **test_policy(act, references, p.ch12, desc=f"ch12 test seed {seed}")})
 
 

@@ -13,13 +13,14 @@ from _ch12 import parse
 
 from selfconf.errors import run_main
 from selfconf.teleop.bags import read_set
-from selfconf.teleop.training import operator_dir, run_paths, train
+from selfconf.rl import runs
+from selfconf.teleop.training import operator_dir, run_paths, run_spec
 
 
 def main(argv=None):
     p, seed = parse(__doc__, argv)
     recordings = read_set(operator_dir(p.data_dir, "train"), p.ch12.operator)
-    train(p.ch12, recordings, seed, run_paths(p.data_dir, seed))
+    runs.train(run_spec(p.ch12, recordings, seed, run_paths(p.data_dir, seed)))
 
 
 if __name__ == "__main__":

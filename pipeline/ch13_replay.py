@@ -17,7 +17,7 @@ from selfconf.config import load_params
 from selfconf.errors import run_main
 from selfconf.replay import bridge
 from selfconf.replay.server import ServerThread
-from selfconf.rl import vt6
+from selfconf.rl import runs, vt6
 
 
 def main(argv=None):
@@ -25,7 +25,7 @@ def main(argv=None):
     ap.add_argument("--params", default="params.yaml")
     args = ap.parse_args(argv)
     p = load_params(args.params)
-    predict = vt6.load_policy(p)
+    predict = runs.greedy(vt6.run_spec(p).load())
     b = p.ch13.bridge
     with ServerThread(host=b.host, port=b.port, clock=b.clock) as srv:
         print(f"controller emulator on {srv.host}:{srv.port} ({b.clock} clock)")

@@ -12,14 +12,14 @@ import argparse
 
 from selfconf.config import load_params
 from selfconf.errors import run_main
-from selfconf.rl import vt6
+from selfconf.rl import runs, vt6
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--params", default="params.yaml")
     args = ap.parse_args(argv)
-    vt6.train(load_params(args.params))
+    runs.train(vt6.run_spec(load_params(args.params)))
 
 
 if __name__ == "__main__":

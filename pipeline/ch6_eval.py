@@ -14,15 +14,15 @@ from tqdm import tqdm
 
 from selfconf.errors import run_main
 from selfconf.io import save_npz, write_json
-from selfconf.rl.switching import load_policy, parse_cost, run_paths, greedy, validate, validation_set
-from selfconf.rl.training import WEIGHTS
+from selfconf.rl.runs import greedy
+from selfconf.rl.switching import parse_cost, run_spec, validate, validation_set
 
 
 def main(argv=None):
     p, cost_text, seed = parse_run(__doc__, argv, key="cost")
     cost = parse_cost(p, cost_text)
-    paths = run_paths(p.data_dir, cost_text, seed)
-    model = load_policy(p, cost, paths.train / WEIGHTS, seed)
+    spec = run_spec(p, cost_text, seed)
+    paths, model = spec.paths, spec.load()
     with tqdm(total=len(validation_set(p)), desc=f"validate cost {cost_text} seed {seed}", leave=False) as bar:
         summary, arrays = validate(p, cost, greedy(model), progress=bar)
     write_json(paths.eval, {"cost": cost, "seed": seed, **summary})

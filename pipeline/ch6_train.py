@@ -12,12 +12,13 @@ from __future__ import annotations
 from _run_args import parse_run
 
 from selfconf.errors import run_main
-from selfconf.rl.switching import train
+from selfconf.rl import runs
+from selfconf.rl.switching import run_spec
 
 
 def main(argv=None):
     p, cost, seed = parse_run(__doc__, argv, key="cost")
-    train(p, cost, seed)
+    runs.train(run_spec(p, cost, seed))
 
 
 if __name__ == "__main__":

@@ -31,7 +31,8 @@ from _run_args import parse_run  # noqa: E402
 from selfconf.errors import run_main
 from selfconf.report import figures_ch9 as F  # noqa: E402
 from selfconf.report.plotting import figure_path  # noqa: E402
-from selfconf.rl.training import WEIGHTS, RunPaths, load_agent  # noqa: E402
+from selfconf.rl.avoidance import run_spec  # noqa: E402
+from selfconf.rl.training import RunPaths  # noqa: E402
 
 #: Control steps at which a frame is taken (0.05 s each: 0, 3, 6, 9, 12, 15 s).
 FRAME_STEPS = (0, 60, 120, 180, 240, 300)
@@ -45,8 +46,9 @@ def main(argv=None):
         print(f"Figure 9.10 not rendered: offscreen EGL unavailable here ({_NO_GL})")
         F.fig_unavailable(path, "Fig 9.10 not rendered here: offscreen EGL unavailable")
         return
-    model, make_env = load_agent(cfg, case, RunPaths(p.data_dir, case, seed).train / WEIGHTS, seed)
-    env = make_env(cfg.eval.seed_offset)
+    spec = run_spec(cfg, RunPaths(p.data_dir, case, seed))
+    model = spec.load()
+    env = spec.make_env(cfg.eval.seed_offset)
     obs, _ = env.reset(seed=cfg.eval.seed_offset)
     steps = [s for s in FRAME_STEPS if s < cfg.env.n_steps]
     frames = []

@@ -118,13 +118,16 @@ def inspect(path: str) -> list[str]:
 def rollout(case: str, weights: str, params: str, sims: int, seed: int | None) -> list[str]:
     """Roll the policy in ``weights`` out in ``case`` and print the test indices per simulation."""
     from selfconf.config import load_params
-    from selfconf.rl.evaluation import model_predict, rollouts, scene_seeds
-    from selfconf.rl.training import load_agent
+    from selfconf.rl.avoidance import run_spec
+    from selfconf.rl.evaluation import rollouts, scene_seeds
+    from selfconf.rl.runs import greedy
+    from selfconf.rl.training import RunPaths
 
-    cfg = load_params(params).ch9
-    model, make_env = load_agent(cfg, case, weights)
+    p = load_params(params)
+    cfg = p.ch9
+    spec = run_spec(cfg, RunPaths(p.data_dir, case, 0))
     seeds = scene_seeds(sims, cfg.eval.seed_offset if seed is None else seed)
-    res = rollouts(model_predict(model), make_env, seeds)
+    res = rollouts(greedy(spec.load(weights)), spec.make_env, seeds)
     lines = [f"{case}: {sims} simulations of {cfg.env.n_steps} steps with {weights}",
              f"{'scene':>8} {'reward':>12} {'RMS(d_t) m':>11} {'collisions':>10} {'min d_O m':>10}"]
     for i, s in enumerate(seeds):

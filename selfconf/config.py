@@ -985,6 +985,31 @@ class ReplayCfg(Strict):
         return self
 
 
+class VT6SceneCfg(Strict):
+    """Chapter 13's scene: the lengths of Sec 9.3's scene scaled to the VT6's reach (ours); the
+    obstacle's motion and contacts are Chapter 9's (``ch9.scene``)."""
+
+    line_width: PosFloat
+    line_depth: PosFloat
+    line_height: PosFloat
+    line_x: PosFloat
+    target_distance: PosFloat
+    obstacle_radius: PosFloat
+    obstacle_speed: PosFloat
+    path_length: PosFloat
+    path_x: PosFloat
+    path_z: PosFloat
+
+
+class VT6AreaCfg(Strict):
+    """Chapter 10's obstacle region (Cases 6-7) scaled to the VT6 scene (ours): what the VT6 task
+    puts in place of its case's ``obstacle_area``, ``obstacle_area_x`` and ``obstacle_height``."""
+
+    obstacle_area: tuple[PosFloat, PosFloat]
+    obstacle_area_x: PosFloat
+    obstacle_height: tuple[PosFloat, PosFloat]
+
+
 class Ch13Cfg(Strict):
     """Chapter 13: the VT6's collision-avoidance policy (Chapter 9's training, 550 episodes) and the
     hybrid spot-welding run replayed through the controller interface."""
@@ -993,6 +1018,9 @@ class Ch13Cfg(Strict):
     seed: Annotated[int, Field(ge=0)]
     resume_every: PosInt
     case: str  #: the Chapter 10 case whose target and obstacle motion the VT6 task scales
+    naf: NAFCfg  #: Chapter 9's (``ch13.naf: *ch9_naf`` in params.yaml)
+    scene: VT6SceneCfg
+    area: VT6AreaCfg
     #: Algorithm 3's threshold in the VT6 scene (ours: Sec 11.4's 0.16 m scaled with the scene, x0.63);
     #: the planner and the hold-off are Chapter 11's.
     epsilon: PosFloat

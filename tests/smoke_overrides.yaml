@@ -44,6 +44,7 @@ ch11:
   planning_problems: 3
 ch13:
   episodes: 3
+  naf: {net_arch: [32, 32], batch_size: 16, buffer_size: 1000, learning_starts: 10}   # as ch9's above
   resume_every: 1
   weld: {n_steps: 40}
 ch12:

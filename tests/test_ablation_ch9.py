@@ -221,7 +221,8 @@ def test_a_variant_trains_as_one_population_and_resumes_to_identical_bytes(tmp_p
     import filecmp
 
     from selfconf.rl.ablation import run_paths, runs, train_variant
-    from selfconf.rl.training import BUFFER, EPISODES, MODEL, WEIGHTS, load_agent
+    from selfconf.rl.avoidance import run_spec
+    from selfconf.rl.training import BUFFER, EPISODES, MODEL, WEIGHTS
 
     ref, cut = _smoke_params(tmp_path / "ref"), _smoke_params(tmp_path / "cut")
     rows = train_variant(ref, "bound_height", progress=False)
@@ -239,5 +240,5 @@ def test_a_variant_trains_as_one_population_and_resumes_to_identical_bytes(tmp_p
     # each member's weights load as an ordinary Chapter 9 run of its case
     from selfconf.rl.ablation import variant_cfg
 
-    model, _ = load_agent(variant_cfg(ref, "bound_height"), "case4", run_paths(ref, "bound_height", "case4", 1).train / WEIGHTS)
+    model = run_spec(variant_cfg(ref, "bound_height"), run_paths(ref, "bound_height", "case4", 1)).load()
     assert model.n_members == 1

@@ -8,6 +8,7 @@ import pytest
 
 from conftest import repo_params, with_
 from selfconf.io import read_json
+from selfconf.rl import runs
 from selfconf.rl.training import EPISODES, WEIGHTS
 from selfconf.robots import ur5
 from selfconf.teleop import training as T
@@ -27,16 +28,20 @@ def recordings():
 
 def test_training_writes_the_artifacts_and_resumes_exactly(tmp_path, recordings):
     full = T.run_paths(tmp_path / "a", 0)
-    rows = T.train(CFG, recordings, 0, full, progress=False)
+    rows = runs.train(T.run_spec(CFG, recordings, 0, full), progress=False)
     assert [r["episode"] for r in rows] == [1, 2, 3]
     saved = read_json(full.train / EPISODES)["episodes"]
     assert [r["reward"] for r in saved] == pytest.approx([r["reward"] for r in rows])
     part = T.run_paths(tmp_path / "b", 0)
-    assert len(T.train(CFG, recordings, 0, part, progress=False, stop_after=2)) == 2
-    T.train(CFG, recordings, 0, part, progress=False)
+    assert len(runs.train(T.run_spec(CFG, recordings, 0, part), progress=False, stop_after=2)) == 2
+    runs.train(T.run_spec(CFG, recordings, 0, part), progress=False)
     assert (part.train / WEIGHTS).read_bytes() == (full.train / WEIGHTS).read_bytes()
     # the data set is part of the resume key: other recordings never continue this state
-    assert T.config_key(CFG, 0, recordings) != T.config_key(CFG, 0, recordings[:1])
+    assert T.run_spec(CFG, recordings, 0, full).key != T.run_spec(CFG, recordings[:1], 0, full).key
+    # the loaded agent acts as the trained one, on an environment that needs no recordings
+    model = T.load_policy(CFG, full.train / WEIGHTS)
+    obs = T.make_training_env(CFG, recordings, seed=1).reset(seed=1)[0]
+    assert np.array_equal(runs.greedy(model)(obs), runs.greedy(T.run_spec(CFG, recordings, 0, full).load())(obs))
 
 
 def test_training_episode_plays_the_idle_then_a_recorded_segment(recordings):

@@ -9,6 +9,7 @@ import pytest
 
 from conftest import merge, smoke_params_dict
 from selfconf.config import parse_params
+from selfconf.rl import runs
 from selfconf.rl import switching as S
 from selfconf.rl.training import EPISODES, WEIGHTS, read_episodes
 
@@ -20,7 +21,7 @@ def _params(tmp_path, **ch6):
 @pytest.fixture(scope="module")
 def trained(tmp_path_factory):
     p = _params(tmp_path_factory.mktemp("ch6"))
-    rows = S.train(p, "50", 0, progress=False)
+    rows = runs.train(S.run_spec(p, "50", 0), progress=False)
     return p, rows
 
 
@@ -51,10 +52,10 @@ def test_replay_buffer_holds_every_decision(trained):
 def test_interrupted_training_resumes_to_identical_bytes(trained, tmp_path):
     p_full, _ = trained
     p = _params(tmp_path)
-    S.train(p, "50", 0, progress=False, stop_after=2, with_timings=False)
+    runs.train(S.run_spec(p, "50", 0), progress=False, stop_after=2, timings=False)
     paths = S.run_paths(p.data_dir, "50", 0)
     assert paths.work.exists() and not (paths.train / WEIGHTS).exists()
-    S.train(p, "50", 0, progress=False, with_timings=False)
+    runs.train(S.run_spec(p, "50", 0), progress=False, timings=False)
     full = S.run_paths(p_full.data_dir, "50", 0)
     for rel in (WEIGHTS, EPISODES):
         assert filecmp.cmp(full.train / rel, paths.train / rel, shallow=False), rel
@@ -63,13 +64,13 @@ def test_interrupted_training_resumes_to_identical_bytes(trained, tmp_path):
 
 def test_validation_and_fixed_structures(trained):
     p, _ = trained
-    model = S.load_policy(p, 50.0, S.run_paths(p.data_dir, "50", 0).train / WEIGHTS)
-    summary, arrays = S.validate(p, 50.0, S.greedy(model))
+    model = S.run_spec(p, "50", 0).load()
+    summary, arrays = S.validate(p, 50.0, runs.greedy(model))
     names = list(summary["trajectories"])
     assert names == [p.ch6.validation.figure_trajectory, "random_00", "random_01"]
     assert arrays["decision_sigma"].shape == (99,) and set(np.unique(arrays["decision_sigma"])) <= {1, 2}
     assert arrays["trace_t"].shape == (100_000 // p.ch6.validation.trace_every,)
-    again, _ = S.validate(p, 50.0, S.greedy(model))
+    again, _ = S.validate(p, 50.0, runs.greedy(model))
     assert again == summary  # deterministic
     cen, _ = S.fixed_structure(p, 50.0, "centralized")
     dec, _ = S.fixed_structure(p, 50.0, "decentralized")

@@ -13,8 +13,10 @@ from selfconf.config import parse_params
 from selfconf.envs.reward import reward
 from selfconf.report.stats import stratified_bootstrap_ci, summarise
 from selfconf.rl.evaluation import naf_properties, rollouts, scene_seeds
-from selfconf.rl.training import (CHECKPOINTS, EPISODES, WEIGHTS, EpisodeSeeding, RunPaths, episode_seed,
-                                  load_agent, load_weights, make_agent, make_gym, read_episodes, save_weights, train)
+from selfconf.rl import runs
+from selfconf.rl.avoidance import make_gym, run_spec
+from selfconf.rl.training import (CHECKPOINTS, EPISODES, WEIGHTS, EpisodeSeeding, RunPaths, episode_seed, load_weights,
+                                  make_naf, read_episodes, save_weights)
 
 
 def _same_rows(a, b) -> bool:
@@ -30,12 +32,22 @@ def _cfg(**ch9):
     return parse_params(merge(smoke_params_dict(), {"ch9": ch9})).ch9
 
 
+def train(cfg, paths, **kw):
+    """Chapter 9's run ``paths`` (case, seed) through the one runner."""
+    return runs.train(run_spec(cfg, paths), **kw)
+
+
+def load_agent(cfg, paths):
+    spec = run_spec(cfg, paths)
+    return spec.load(), spec.make_env
+
+
 @pytest.fixture(scope="module")
 def trained(tmp_path_factory):
     """One uninterrupted 3-episode training of Case 4 with checkpoints."""
     cfg = _cfg(episodes=3)
     paths = RunPaths(tmp_path_factory.mktemp("run"), "case4", 0)
-    rows = train(cfg, "case4", 0, paths.train, paths.models, paths.work, save_checkpoints=True, progress=False)
+    rows = train(cfg, paths, save_checkpoints=True, progress=False)
     return cfg, paths, rows
 
 
@@ -60,10 +72,10 @@ def test_episode_log_matches_the_environment(trained):
 def test_interrupted_training_resumes_to_identical_bytes(trained, tmp_path):
     cfg, ref, rows = trained
     paths = RunPaths(tmp_path, "case4", 0)
-    part = train(cfg, "case4", 0, paths.train, paths.models, paths.work, save_checkpoints=True,
+    part = train(cfg, paths, save_checkpoints=True,
                  progress=False, stop_after=2)
     assert len(part) == 2 and (paths.work / "state.pkl").exists()
-    again = train(cfg, "case4", 0, paths.train, paths.models, paths.work, save_checkpoints=True, progress=False)
+    again = train(cfg, paths, save_checkpoints=True, progress=False)
     assert _same_rows(again, rows)
     for rel in (WEIGHTS, EPISODES, f"{CHECKPOINTS}/ep0002.npz"):
         assert filecmp.cmp(ref.train / rel, paths.train / rel, shallow=False), rel
@@ -74,17 +86,17 @@ def test_interrupted_training_resumes_to_identical_bytes(trained, tmp_path):
 def test_resume_state_of_another_configuration_is_ignored(tmp_path, capsys):
     cfg = _cfg(episodes=3)
     paths = RunPaths(tmp_path, "case1", 0)
-    train(cfg, "case1", 0, paths.train, paths.models, paths.work, progress=False, stop_after=2)
+    train(cfg, paths, progress=False, stop_after=2)
     assert (paths.work / "state.pkl").exists()
     other = _cfg(episodes=3, reward={"c2": 100.0})
-    rows = train(other, "case1", 0, paths.train, paths.models, paths.work, progress=False)
+    rows = train(other, paths, progress=False)
     assert len(rows) == 3
     assert "another configuration" in capsys.readouterr().out
 
 
 def test_unknown_case_is_a_clear_error(tmp_path):
     with pytest.raises(KeyError, match="unknown case 'case9'"):
-        train(_cfg(), "case9", 0, tmp_path / "a", tmp_path / "b", tmp_path / "c")
+        run_spec(_cfg(), RunPaths(tmp_path, "case9", 0))
 
 
 def test_episode_seeding_makes_episodes_history_free():
@@ -99,11 +111,11 @@ def test_episode_seeding_makes_episodes_history_free():
 
 def test_weights_round_trip_and_clear_errors(trained, tmp_path):
     cfg, paths, _ = trained
-    model, make_env = load_agent(cfg, "case4", paths.train / WEIGHTS)
+    model, make_env = load_agent(cfg, paths)
     obs = make_env(5).reset(seed=5)[0]
     out = save_weights(model, tmp_path / "w.npz")
     assert filecmp.cmp(out, paths.train / WEIGHTS, shallow=False)
-    fresh = make_agent(cfg, make_env(0), seed=1)
+    fresh = make_naf(cfg.naf, make_env(0), seed=1)
     assert not np.allclose(fresh.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
     load_weights(fresh, out)
     assert np.array_equal(fresh.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
@@ -112,14 +124,14 @@ def test_weights_round_trip_and_clear_errors(trained, tmp_path):
     (tmp_path / "bad.npz").write_bytes(b"not a zip")
     with pytest.raises(ValueError, match="bad.npz: not a readable weights file"):
         load_weights(fresh, tmp_path / "bad.npz")
-    wide = make_agent(_cfg(naf={"net_arch": [16, 16]}), make_env(0), seed=0)
+    wide = make_naf(_cfg(naf={"net_arch": [16, 16]}).naf, make_env(0), seed=0)
     with pytest.raises(ValueError, match="do not fit this network.*shape differs"):
         load_weights(wide, out)
 
 
 def test_rollouts_agree_with_a_hand_written_loop(trained):
     cfg, paths, _ = trained
-    model, make_env = load_agent(cfg, "case4", paths.train / WEIGHTS)
+    model, make_env = load_agent(cfg, paths)
     seeds = scene_seeds(2, cfg.eval.seed_offset)
     res = rollouts(lambda o: model.predict(o, deterministic=True)[0], make_env, seeds, trace=True)
     for i, s in enumerate(seeds):
@@ -142,7 +154,7 @@ def test_rollouts_agree_with_a_hand_written_loop(trained):
 
 def test_naf_properties_hold_on_a_trained_network(trained):
     cfg, paths, _ = trained
-    model, make_env = load_agent(cfg, "case4", paths.train / WEIGHTS)
+    model, make_env = load_agent(cfg, paths)
     obs = np.stack([make_env(s).reset(seed=s)[0] for s in range(20)])
     props = naf_properties(model.policy.q_net, obs)
     assert props["min_eig_P"] > 0 and props["max_A"] <= 0
@@ -179,7 +191,7 @@ def test_bootstrap_interval():
 
 def test_runs_train_as_their_case_population_once(tmp_path):
     """Two seeds of a case: the first stage trains both, the second copies its run; the same bytes
-    whichever runs first; a population of one is train()'s single run."""
+    whichever runs first; a population of one is runs.train()'s single run."""
     from selfconf.rl.population import COMPLETE, train_ch9_member
 
     cfg = _cfg(episodes=2, seeds=[0, 1])
@@ -197,8 +209,42 @@ def test_runs_train_as_their_case_population_once(tmp_path):
     one = _cfg(episodes=2, seeds=[0])
     p = train_ch9_member(one, "case1", 0, tmp_path / "c", progress=False)
     ref = RunPaths(tmp_path / "d", "case1", 0)
-    train(one, "case1", 0, ref.train, ref.models, ref.work, progress=False)
+    train(one, ref, progress=False)
     for rel in (WEIGHTS, EPISODES):
         assert filecmp.cmp(p.train / rel, ref.train / rel, shallow=False), rel
     with pytest.raises(KeyError, match="seed 5 is not one of ch9.seeds"):
         train_ch9_member(one, "case1", 5, tmp_path / "c", progress=False)
+
+
+def test_a_run_specs_key_follows_what_shapes_its_training(tmp_path):
+    """The resume guard changes with every configuration the environment or the agent reads, and
+    not with the test settings; a run of another seed or budget has another key."""
+    paths = RunPaths(tmp_path, "case1", 0)
+    key = run_spec(_cfg(), paths).key
+    assert run_spec(_cfg(), paths).key == key
+    for change in ({"scene": {"path_z": 0.9}}, {"reward": {"c2": 100.0}}, {"naf": {"gamma": 0.9}},
+                   {"env": {"n_steps": 30}}, {"episodes": 4}, {"cases": {"case1": {"random_init": True}}}):
+        assert run_spec(_cfg(**change), paths).key != key, change
+    assert run_spec(_cfg(eval={"n_sims": 7}), paths).key == key
+    assert run_spec(_cfg(), RunPaths(tmp_path, "case1", 1)).key != key
+
+
+def test_every_chapters_run_spec_trains_through_the_one_runner(tmp_path):
+    """The specs of Chapters 6, 11 and 13 (Chapter 9's above, 10's and 12's in their own tests):
+    one short training each through runs.train, resumable, its weights loadable by spec.load
+    with the greedy policy acting on the spec's own environment."""
+    from selfconf.planning.scenarios import case_c_spec
+    from selfconf.rl import switching, vt6
+
+    p = parse_params(merge(smoke_params_dict(), {"data_dir": str(tmp_path), "ch6": {"episodes": 1},
+                                                 "ch9": {"episodes": 1}, "ch13": {"episodes": 1}}))
+    for spec in (switching.run_spec(p, "50", 0), case_c_spec(p, 0), vt6.run_spec(p)):
+        rows = runs.train(spec, progress=False)
+        assert len(rows) == 1 and (spec.paths.train / WEIGHTS).exists() and not spec.paths.work.exists()
+        env = spec.make_env(3)
+        obs, _ = env.reset(seed=3)
+        act = runs.greedy(spec.load())(obs)
+        assert env.action_space.shape == np.shape(act), spec.stage
+    missing = vt6.run_spec(parse_params(merge(smoke_params_dict(), {"data_dir": str(tmp_path / "none")})))
+    with pytest.raises(FileNotFoundError, match="made by the ch13_train stage"):
+        missing.load()

@@ -286,7 +286,8 @@ def test_every_key_is_written_in_params_yaml(base):
             node = node[k]
         del node[keys[-1]]
         items = _items(_error(data))
-        if f"TaskCfg.{keys[-1]}" in OPTIONAL_NONE:  # needed by this case's motion: the case says so
+        in_a_case = len(keys) >= 3 and keys[-3] == "cases"
+        if in_a_case and f"TaskCfg.{keys[-1]}" in OPTIONAL_NONE:  # needed by this case's motion: the case says so
             assert f"{keys[-1]} is needed by" in items.get(".".join(keys[:-1]), ""), (leaf, items)
         else:
             assert items.get(leaf) == "Field required", (leaf, items)
@@ -304,3 +305,17 @@ def test_ch12_naf_is_ch9_naf_with_its_own_buffer(base):
     p = parse_params(base)
     assert p.ch12.naf == p.ch9.naf.model_copy(update={"buffer_size": p.ch12.naf.buffer_size})
     assert p.ch12.naf.buffer_size != p.ch9.naf.buffer_size
+
+
+def test_ch13_naf_and_scene_are_written_in_params_yaml(base):
+    """Chapter 13 trains with Chapter 9's NAF (an alias in params.yaml) in Chapter 9's scene with the
+    VT6's lengths; the scaled obstacle area replaces only the keys its case's motion uses."""
+    from selfconf.robots import epson_vt6
+
+    p = parse_params(base)
+    assert p.ch13.naf == p.ch9.naf
+    scene = epson_vt6.scaled_scene(p.ch9.scene, p.ch13.scene)
+    assert scene.obstacle_motion == p.ch9.scene.obstacle_motion and scene.path_z == p.ch13.scene.path_z
+    epson_vt6.check_scene(scene)  # within the VT6's reach, target where Sec 9.4 puts it
+    task = epson_vt6.scaled_task(p.ch10.cases[p.ch13.case], p.ch13.area)
+    assert task.obstacle_area == p.ch13.area.obstacle_area and task.obstacle_height is None

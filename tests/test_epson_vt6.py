@@ -11,7 +11,7 @@ from selfconf.robots import epson_vt6 as robot
 
 P = repo_params()
 # the VT6 scene; the action bound widest (each joint's speed limit), so that the tests reach every speed
-SCENE, ENV = robot.default_scene(P.ch9.scene), with_(P.ch9.env, action_bound="speed_limits")
+SCENE, ENV = robot.scaled_scene(P.ch9.scene, P.ch13.scene), with_(P.ch9.env, action_bound="speed_limits")
 N_SUB = int(round(ENV.control_dt / ENV.physics_dt))
 LIFT = np.array([0.0, 0.0, robot.PEDESTAL_HEIGHT])  # base frame -> world frame
 
@@ -117,7 +117,7 @@ def test_model_options_masses_and_gains(model):
     kv = model.actuator_gainprm[:, 0]
     np.testing.assert_allclose(kv, ENV.velocity_gain * robot.reflected_inertia(robot.build_mjcf(SCENE, ENV)))
     np.testing.assert_allclose(model.actuator_biasprm[:, 2], -kv)
-    assert robot.build_mjcf(SCENE, ENV) is robot.build_mjcf(robot.default_scene(P.ch9.scene), with_(ENV))  # cached
+    assert robot.build_mjcf(SCENE, ENV) is robot.build_mjcf(robot.scaled_scene(P.ch9.scene, P.ch13.scene), with_(ENV))  # cached
 
 
 def test_home_pose_inside_limits():
@@ -288,7 +288,7 @@ def test_collision_env_runs_with_the_vt6(monkeypatch, case):
     from selfconf.envs import collision_avoidance as ca
 
     monkeypatch.setattr(ca, "robot", robot)
-    env = ca.make_env(robot.scaled_task({**P.ch9.cases, **P.ch10.cases}[case]), SCENE, ENV, P.ch9.reward, seed=0)
+    env = ca.make_env(robot.scaled_task({**P.ch9.cases, **P.ch10.cases}[case], P.ch13.area), SCENE, ENV, P.ch9.reward, seed=0)
     ts = env.reset()
     np.testing.assert_allclose(ts.observation["p_e"], robot.home_ee_position(), atol=1e-9)
     rng = np.random.default_rng(0)

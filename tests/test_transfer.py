@@ -3,15 +3,18 @@ files checked, the warm-up chosen deliberately."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import torch
 
 from conftest import merge, smoke_params_dict
 from selfconf.config import parse_params
+from selfconf.rl import runs
 from selfconf.rl import transfer as T
-from selfconf.rl.training import (BUFFER, WEIGHTS, RunPaths, make_agent, make_gym, policy_state, train, train_naf,
-                                  config_key, ReachingStats)
+from selfconf.rl.avoidance import make_gym, run_spec
+from selfconf.rl.training import BUFFER, WEIGHTS, RunPaths, make_naf, policy_state
 
 
 @pytest.fixture(scope="module")
@@ -19,14 +22,14 @@ def source(tmp_path_factory):
     """A 3-episode Case 3 training: the source of every transfer here."""
     cfg = parse_params(smoke_params_dict()).ch9
     paths = RunPaths(tmp_path_factory.mktemp("src"), "case3", 0)
-    train(cfg, "case3", 0, paths.train, paths.models, paths.work, progress=False)
+    runs.train(run_spec(cfg, paths), progress=False)
     return cfg, paths
 
 
 def _target(cfg, buffer_size=None):
     c = cfg if buffer_size is None else cfg.model_copy(update={"naf": cfg.naf.model_copy(update={"buffer_size": buffer_size})})
     env = make_gym(c, c.cases["case4"], 1)
-    return c, env, make_agent(c, env, seed=1)
+    return c, env, make_naf(c.naf, env, seed=1)
 
 
 def test_model_transfer_copies_online_and_target_networks(source):
@@ -62,13 +65,13 @@ def test_experience_transfer_prefills_the_buffer_and_keeps_room(source):
 
 def test_transfer_training_through_the_shared_loop(source, tmp_path):
     cfg, paths = source
-    c, env, _ = _target(cfg, buffer_size=2 * cfg.naf.buffer_size)
-    factory, info = T.make_transfer_agent(lambda vec: make_agent(c, vec, 1), "both", paths.train / WEIGHTS,
-                                          paths.models / BUFFER, learning_starts=0)
+    c, _, _ = _target(cfg, buffer_size=2 * cfg.naf.buffer_size)
+    c = c.model_copy(update={"episodes": 2})
     out = RunPaths(tmp_path, "case4_both", 1, chapter="ch10")
-    rows = train_naf(env, factory, config_key(c, "case4", 1) + "-both", seed=1, episodes=2, n_steps=c.env.n_steps,
-                     out_dir=out.train, model_dir=out.models, work_dir=out.work, meta={"case": "case4", "seed": 1},
-                     stats=ReachingStats(), checkpoint_every=10, resume_every=10, progress=False)
+    spec = run_spec(c, out, case="case4")
+    factory, info = T.make_transfer_agent(spec.new_agent, "both", paths.train / WEIGHTS, paths.models / BUFFER,
+                                          learning_starts=0)
+    rows = runs.train(replace(spec, make_model=factory), progress=False)
     assert len(rows) == 2 and info["transitions"] == cfg.episodes * cfg.env.n_steps
     buf = T.read_buffer(out.models / BUFFER)
     assert T.stored(buf) == info["transitions"] + 2 * c.env.n_steps
@@ -81,7 +84,7 @@ def test_shape_mismatch_names_both_shapes(source, tmp_path):
     p = parse_params(merge(smoke_params_dict(), {"data_dir": str(tmp_path)}))
     from selfconf.rl import switching as S
 
-    sw_model = S.make_agent(p, S.make_gym(p, 0.0, 0), 0)
+    sw_model = make_naf(p.ch6.naf, S.make_gym(p, 0.0, 0), 0)
     with pytest.raises(ValueError, match=r"observation shape \(22,\) does not match the target task's \(15,\)"):
         T.transfer_experience(sw_model, paths.models / BUFFER)
     with pytest.raises(ValueError, match="weights do not fit"):

@@ -1,11 +1,11 @@
 """The collision-avoidance task of Chapter 9 on the Epson VT6 (Chapter 13, Secs 13.1.3 and 13.2).
 
 The arm is :mod:`selfconf.robots.epson_vt6` (Table 13.1's ranges, speeds and torques) in its
-scaled scene (``epson_vt6.default_scene``); the task is Chapter 9's (:class:`~selfconf.envs.
+scaled scene (``ch13.scene``, ``epson_vt6.scaled_scene``); the task is Chapter 9's (:class:`~selfconf.envs.
 collision_avoidance.CollisionAvoidance`: state (9.4), action (9.5), reward (9.6)) with the VT6's
 joint limits, one spherical obstacle moving in a plane (the virtual scene of Figure 13.6: "a
 spherical obstacle ... where it can move freely in two directions", Case 6's motion in the area
-``epson_vt6.scaled_task``) and, for the experiment of Sec 13.2, the spot-welding target
+``ch13.area``, ``epson_vt6.scaled_task``) and, for the experiment of Sec 13.2, the spot-welding target
 (:class:`selfconf.envs.weld.WeldSequence`).
 
 The VT6 model keeps the Comau model's geom, site and body names, so Chapter 9's

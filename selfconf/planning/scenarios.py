@@ -3,14 +3,13 @@
 * A and B deploy Chapter 10's experience-transfer policies of Cases 6 and 7 (run
   ``<policy>_s<ch11.policy_seed>`` under ``<data_dir>/ch10/train``) in their own training scene;
 * C adds the box of :mod:`selfconf.envs.multi_obstacle` and deploys ``ch11``: an ex-novo training
-  on the two-obstacle state with Chapter 9's settings (:func:`train_case_c`), because the state
+  on the two-obstacle state with Chapter 9's settings (:func:`case_c_spec`), because the state
   changed and nothing could be transferred (Sec 11.4.2);
 * the welding task is Case C's scene with the weld target and the box on its deterministic path.
 """
 
 from __future__ import annotations
 
-import hashlib
 from pathlib import Path
 from typing import Callable
 
@@ -69,35 +68,27 @@ def load_policy(p: Params, name: str) -> Callable[[np.ndarray], np.ndarray]:
 
     Raises ``FileNotFoundError`` naming the weights file (and the stage that makes it) if missing.
     """
-    import torch
+    from selfconf.rl.runs import greedy, load_agent
+    from selfconf.rl.training import WEIGHTS
 
-    from selfconf.rl.evaluation import model_predict
-    from selfconf.rl.training import WEIGHTS, load_weights, make_naf
-
-    torch.set_num_threads(1)
-    path = run_paths(p, name).train / WEIGHTS
-    if not path.exists():
-        stage = "ch11_train" if scenario(p, name).policy == "ch11" else "ch10_scalability"
-        raise FileNotFoundError(f"scenario {name}: policy weights {path} not found (made by the {stage} stage)")
-    model = load_weights(make_naf(p.ch9.naf, make_env(p, name, 0, random_init=False), p.ch11.policy_seed), path)
-    return model_predict(model)
+    stage = "ch11_train" if scenario(p, name).policy == "ch11" else "ch10_scalability"
+    model = load_agent(p.ch9.naf, make_env(p, name, 0, random_init=False), p.ch11.policy_seed,
+                       run_paths(p, name).train / WEIGHTS, made_by=stage)
+    return greedy(model)
 
 
-def train_case_c(p: Params, seed: int, *, progress: bool = True, stop_after: int | None = None) -> list[dict]:
+def case_c_spec(p: Params, seed: int):
     """Case C's ex-novo training: Chapter 9's NAF, episodes and reward on the two-obstacle state."""
-    from selfconf.rl.training import ReachingStats, make_naf, train_naf
+    from selfconf.rl.runs import RunSpec
+    from selfconf.rl.training import RunPaths
 
     name = next(n for n, sc in p.ch11.scenarios.items() if sc.policy == "ch11")
-    paths = run_paths(p, name)
-    if seed != paths.seed:
-        paths = type(paths)(paths.data_dir, CASE_C_RUN, seed, chapter="ch11")
     cfg = p.ch9
-    shaping = [cfg.model_dump_json(include={"episodes", "reward", "scene", "env", "naf"}),
-               p.ch10.cases[scenario(p, name).case].model_dump_json(), p.ch11.obstacle2.model_dump_json(), str(seed)]
-    key = hashlib.sha256("|".join(shaping).encode()).hexdigest()[:16]  # the resume guard
-    return train_naf(
-        make_env(p, name, seed, random_init=False), lambda vec: make_naf(cfg.naf, vec, seed), key, seed=seed,
-        episodes=cfg.episodes, n_steps=cfg.env.n_steps, out_dir=paths.train, model_dir=paths.models,
-        work_dir=paths.work, meta={"case": CASE_C_RUN, "seed": seed, "scenario": name}, stats=ReachingStats(),
-        checkpoint_every=cfg.episodes, resume_every=cfg.resume_every, progress=progress, stop_after=stop_after,
-        timings_path=paths.timings, desc=f"Case C (two obstacles) seed {seed}")
+    return RunSpec(
+        paths=RunPaths(Path(p.data_dir), CASE_C_RUN, seed, chapter="ch11"), seed=seed,
+        make_env=lambda s: make_env(p, name, s, random_init=False), naf=cfg.naf, episodes=cfg.episodes,
+        n_steps=cfg.env.n_steps,
+        shaping={"task": task_of(p, name, False), "scene": cfg.scene, "env": cfg.env, "reward": cfg.reward,
+                 "obstacle2": p.ch11.obstacle2},
+        meta={"case": CASE_C_RUN, "seed": seed, "scenario": name}, stage="ch11_train",
+        checkpoint_every=cfg.episodes, resume_every=cfg.resume_every, desc=f"Case C (two obstacles) seed {seed}")

@@ -10,11 +10,12 @@ written and tested as a Chapter 9 run (:func:`selfconf.rl.evaluation.evaluate_ru
 
 from __future__ import annotations
 
-import hashlib
 from pathlib import Path
 
 from selfconf.config import Ch9Cfg, Params, ch9_variant
-from selfconf.rl.training import Member, ReachingStats, RunPaths, config_key, make_gym, make_naf, train_population
+from selfconf.rl.avoidance import run_spec
+from selfconf.rl.runs import train_together
+from selfconf.rl.training import RunPaths
 
 
 def variant_cfg(p: Params, variant: str) -> Ch9Cfg:
@@ -39,19 +40,9 @@ def runs(p: Params) -> list[tuple[str, int]]:
 def train_variant(p: Params, variant: str, progress: bool = True, stop_after: int | None = None) -> list[list[dict]]:
     """Train every (case, seed) of ``variant`` as one population; returns the rows per member."""
     cfg = variant_cfg(p, variant)
-    members, keys = [], []
-    for case, seed in runs(p):
-        paths = run_paths(p, variant, case, seed)
-        members.append(Member(make_gym(cfg, cfg.cases[case], seed), seed, paths.train, paths.models,
-                              {"case": case, "seed": seed}, ReachingStats(), timings_path=paths.timings))
-        keys.append(config_key(cfg, case, seed))
-    seeds = [m.seed for m in members]
-    key = hashlib.sha256("|".join(keys).encode()).hexdigest()[:16]
+    specs = [run_spec(cfg, run_paths(p, variant, case, seed), stage="ch9_ablation") for case, seed in runs(p)]
     work = Path(p.data_dir) / "ch9_ablation" / variant / ".resume" / "population"
-    return train_population(
-        members, lambda vec: make_naf(cfg.naf, vec, seeds[0], member_seeds=seeds), key,
-        episodes=cfg.episodes, n_steps=cfg.env.n_steps, work_dir=work, checkpoint_every=cfg.eval.checkpoint_every,
-        resume_every=cfg.resume_every, progress=progress, stop_after=stop_after, desc=variant, diagnostics=True)
+    return train_together(specs, work, progress=progress, stop_after=stop_after, desc=variant, diagnostics=True)
 
 
 def variant_population(p: Params, variant: str, progress: bool = True) -> list[dict]:

@@ -65,11 +65,6 @@ def rollouts(predict: Callable[[np.ndarray], np.ndarray], make_env: Callable[[in
     return out
 
 
-def model_predict(model) -> Callable[[np.ndarray], np.ndarray]:
-    """The deterministic policy mu(x) of an SB3 model, for :func:`rollouts`."""
-    return lambda obs: model.predict(obs, deterministic=True)[0]
-
-
 #: Every this many test steps an observation enters the checks of :func:`naf_properties`.
 PROPERTY_STRIDE = 10
 
@@ -110,11 +105,14 @@ def evaluate_run(cfg, paths, progress: bool = True) -> dict:
     from tqdm import tqdm
 
     from selfconf.io import save_npz, write_json
-    from selfconf.rl.training import CHECKPOINTS, WEIGHTS, load_agent, load_weights
+    from selfconf.rl.avoidance import run_spec
+    from selfconf.rl.runs import greedy
+    from selfconf.rl.training import CHECKPOINTS, load_weights
 
     seeds = scene_seeds(cfg.eval.n_sims, cfg.eval.seed_offset)
-    model, make_env = load_agent(cfg, paths.case, paths.train / WEIGHTS, paths.seed)
-    final = rollouts(model_predict(model), make_env, seeds, trace=True)
+    spec = run_spec(cfg, paths)
+    model, make_env = spec.load(), spec.make_env
+    final = rollouts(greedy(model), make_env, seeds, trace=True)
     trace = {k: final.pop(k) for k in ("d_target", "d_obstacle")}
     obs = final.pop("observations")
     result = {"case": paths.case, "seed": paths.seed, "test_seeds": seeds, "final": final,
@@ -124,7 +122,7 @@ def evaluate_run(cfg, paths, progress: bool = True) -> dict:
         rows = {"episode": [], "rms_dt": [], "collisions": [], "reward": []}
         for path in tqdm(ckpts, desc=f"checkpoints {paths.name}", disable=not progress, leave=False):
             load_weights(model, path)
-            res = rollouts(model_predict(model), make_env, seeds)
+            res = rollouts(greedy(model), make_env, seeds)
             rows["episode"].append(int(path.stem[2:]))
             for k in ("rms_dt", "collisions", "reward"):
                 rows[k].append(res[k])

@@ -1,8 +1,8 @@
 """Chapter 6: training and validation of the NAF switching block (Secs 6.3-6.4).
 
-One training = one (cost, seed): ``ch6.episodes`` episodes of 99 decisions on random TVPs, through
-the shared loop :func:`selfconf.rl.training.train_naf` (same artifacts, seeding and exact resume
-as Chapter 9) under ``<data_dir>/ch6/``. Validation (:func:`validate`) runs the greedy policy on
+One training = one (cost, seed): ``ch6.episodes`` episodes of 99 decisions on random TVPs
+(:func:`run_spec`, trained by :func:`selfconf.rl.runs.train`: the same artifacts, seeding and exact
+resume as Chapter 9) under ``<data_dir>/ch6/``. Validation (:func:`validate`) runs the greedy policy on
 the predefined trajectories of ``ch6.validation`` and on ``n_random`` random ones (the same for
 every cost and seed: paired comparisons), and :func:`fixed_structure` runs the always-decentralized
 and always-centralized baselines on the same set.
@@ -13,18 +13,15 @@ way dvc.yaml spells them.
 
 from __future__ import annotations
 
-import hashlib
-import json
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
-import torch
 
 from selfconf.config import Params
 from selfconf.envs import ism_switching as sw
-from selfconf.rl.naf import NAF
-from selfconf.rl.training import EpisodeStats, RunPaths, load_weights, make_naf, train_naf
+from selfconf.rl.runs import RunSpec
+from selfconf.rl.training import EpisodeStats, RunPaths
 
 CHAPTER = "ch6"
 #: Signals of the figure trajectory's simulation trace kept by :func:`validate`.
@@ -56,15 +53,6 @@ def make_gym(p: Params, cost: float, seed: int, **kw):
     return sw.make_gym_env(p.ch5.comau, p.ch6, cost, seed, **kw)
 
 
-def config_key(p: Params, cost: float, seed: int) -> str:
-    """Hash of everything that shapes a training: a resume guard."""
-    c = p.ch5.comau
-    parts = {"cost": cost, "seed": seed, "episodes": p.ch6.episodes, "reward": p.ch6.reward.model_dump(),
-             "episode": p.ch6.episode.model_dump(), "naf": p.ch6.naf.model_dump(), "robot": c.robot.model_dump(),
-             "control": c.control.model_dump(), "dt": c.sim.dt, "cruise_factor": c.cruise_factor}
-    return hashlib.sha256(json.dumps(parts, sort_keys=True, default=list).encode()).hexdigest()[:16]
-
-
 class SwitchingStats(EpisodeStats):
     """Per episode: fraction of decisions that chose the centralized structure, number of switches
     and the mean of each reward term of (6.17)."""
@@ -87,31 +75,17 @@ class SwitchingStats(EpisodeStats):
                 **{k: v / self._n for k, v in self._terms.items()}}
 
 
-def make_agent(p: Params, env, seed: int) -> NAF:
-    """NAF with ``ch6.naf`` on ``env`` (a one-dimensional action in [1, 2])."""
-    return make_naf(p.ch6.naf, env, seed)
-
-
-def train(p: Params, cost_text: str, seed: int, *, progress: bool = True, stop_after: int | None = None,
-          with_timings: bool = True) -> list[dict]:
-    """Train the switching policy for cost ``cost_text`` with ``seed``; returns the episode rows."""
+def run_spec(p: Params, cost_text: str, seed: int) -> RunSpec:
+    """The training of the switching policy for cost ``cost_text`` (as dvc.yaml spells it) with ``seed``."""
     cost = parse_cost(p, cost_text)
-    paths = run_paths(p.data_dir, cost_text, seed)
-    cfg = p.ch6
-    return train_naf(
-        make_gym(p, cost, seed), lambda vec: make_agent(p, vec, seed), config_key(p, cost, seed), seed=seed,
-        episodes=cfg.episodes, n_steps=cfg.episode.n_decisions - 1, out_dir=paths.train, model_dir=paths.models,
-        work_dir=paths.work, meta={"cost": cost, "seed": seed}, stats=SwitchingStats(),
-        checkpoint_every=cfg.resume_every, resume_every=cfg.resume_every, save_checkpoints=False,
-        progress=progress, stop_after=stop_after, timings_path=paths.timings if with_timings else None,
-        desc=f"cost {cost_text} seed {seed}")
-
-
-def load_policy(p: Params, cost: float, weights, seed: int = 0) -> NAF:
-    """A NAF switching agent holding ``weights``."""
-    torch.set_num_threads(1)
-    model = make_agent(p, make_gym(p, cost, seed), seed)
-    return load_weights(model, weights)
+    cfg, c = p.ch6, p.ch5.comau
+    return RunSpec(
+        paths=run_paths(p.data_dir, cost_text, seed), seed=seed, make_env=lambda s: make_gym(p, cost, s), naf=cfg.naf,
+        episodes=cfg.episodes, n_steps=cfg.episode.n_decisions - 1,
+        shaping={"cost": cost, "reward": cfg.reward, "episode": cfg.episode, "robot": c.robot, "control": c.control,
+                 "sim": c.sim, "cruise_factor": c.cruise_factor},
+        meta={"cost": cost, "seed": seed}, stage="ch6_train", checkpoint_every=cfg.resume_every,
+        resume_every=cfg.resume_every, desc=f"cost {cost_text} seed {seed}", stats=SwitchingStats)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -157,11 +131,6 @@ def rollout(p: Params, cost: float, trajectory, act: Callable[[np.ndarray], np.n
     if trace_every:
         res["trace"] = physics.trace()
     return res
-
-
-def greedy(model: NAF) -> Callable[[np.ndarray], np.ndarray]:
-    """The deterministic policy a = mu(x) of a trained agent."""
-    return lambda obs: model.predict(obs, deterministic=True)[0]
 
 
 def _summaries(runs: dict[str, dict]) -> dict:

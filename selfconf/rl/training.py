@@ -1,12 +1,15 @@
-"""Training of the Chapter 9 collision-avoidance agents with NAF (Algorithm 2, Sec 9.4).
+"""The NAF training loop every chapter shares (Algorithm 2, Sec 9.4), for one agent or a
+population of K, and the artifacts of a training; it knows nothing of chapters (a chapter describes
+its trainings as :class:`selfconf.rl.runs.RunSpec`).
 
-One training = one (case, seed): ``episodes`` episodes of ``n_steps`` control steps with one
-gradient step per environment step. What it leaves behind (:func:`train`):
+One training: ``episodes`` episodes of ``n_steps`` control steps with one gradient step per
+environment step. What it leaves behind (:func:`train_population`, per member):
 
 - ``weights.npz``: the Q network's state (online, target, input normaliser), written
   deterministically, so downstream stages depend on an artifact whose bytes repeat;
-- ``episodes.json``: one row per training episode (total reward, mean loss, RMS(d_t), collision
-  count, minimum robot-obstacle distance, noise scale);
+- ``episodes.json``: one row per training episode (total reward, mean loss, noise scale and the
+  task family's :class:`EpisodeStats`: for reaching, RMS(d_t), collision count, minimum
+  robot-obstacle distance);
 - ``checkpoints/epNNNN.npz`` every ``checkpoint_every`` episodes, when asked (Figure 9.8);
 - ``model.zip`` and ``replay_buffer.pkl`` (SB3's own formats, for ``NAF.load`` and
   ``load_replay_buffer``; the zip is made byte-stable by :func:`save_model`, but downstream stages
@@ -21,8 +24,6 @@ with the same bytes as an uninterrupted one (a test checks it).
 
 from __future__ import annotations
 
-import hashlib
-import json
 import pickle
 import random
 import re
@@ -41,7 +42,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv
 from tqdm import tqdm
 
 from selfconf.artifacts import ArtifactError, reading
-from selfconf.config import Ch9Cfg, NAFCfg, TaskCfg
+from selfconf.config import NAFCfg
 from selfconf.io import load_npz, normalize_zip, save_npz, write_json
 from selfconf.rl.naf import NAF
 from selfconf.rl.noise import DecayingOUNoise
@@ -116,18 +117,6 @@ class EpisodeSeeding(gym.Wrapper):
         s = episode_seed(self.base_seed, self.episode)
         self.episode += 1
         return self.env.reset(seed=s, options=options)
-
-
-def make_gym(cfg: Ch9Cfg, task: TaskCfg, seed: int) -> gym.Env:
-    """The Gymnasium view of the Chapter 9 task (one home for how configs become an env)."""
-    from selfconf.envs.gym_adapter import make_gym_env
-
-    return make_gym_env(task, cfg.scene, cfg.env, cfg.reward, seed)
-
-
-def make_agent(cfg: Ch9Cfg, env, seed: int) -> NAF:
-    """NAF with the hyperparameters of ``cfg.naf`` (Table 9.1 + ours) on ``env``."""
-    return make_naf(cfg.naf, env, seed)
 
 
 class LinearLR:
@@ -221,16 +210,6 @@ def save_model(model: NAF, path) -> Path:
     descriptive text, fixed zip timestamps."""
     model.save(path, exclude=["start_time"])
     return normalize_zip(path, _strip_addresses)
-
-
-def config_key(cfg: Ch9Cfg, case: str, seed: int) -> str:
-    """Hash of everything that shapes a training (not the eval settings): a resume guard."""
-    parts = {
-        "case": cfg.cases[case].model_dump(), "seed": seed, "episodes": cfg.episodes,
-        "reward": cfg.reward.model_dump(), "scene": cfg.scene.model_dump(), "env": cfg.env.model_dump(),
-        "naf": cfg.naf.model_dump(),
-    }
-    return hashlib.sha256(json.dumps(parts, sort_keys=True, default=list).encode()).hexdigest()[:16]
 
 
 class EpisodeStats:
@@ -423,26 +402,6 @@ def _resume(work_dir: Path, key: str, vec, seeders: list[EpisodeSeeding]) -> tup
     return model, rows
 
 
-def train(cfg: Ch9Cfg, case: str, seed: int, out_dir, model_dir, work_dir, *,
-          save_checkpoints: bool = False, progress: bool = True, stop_after: int | None = None,
-          timings_path=None, diagnostics: bool = False) -> list[dict]:
-    """Train NAF on ``case`` with ``seed`` (Sec 9.4); returns the per-episode rows.
-
-    ``out_dir`` receives the deterministic artifacts, ``model_dir`` SB3's model and replay buffer,
-    ``work_dir`` the resume state (removed when the training completes). ``diagnostics`` adds the
-    learner's per-episode diagnostics (``NAF.log_diagnostics``) to the rows.
-    """
-    if case not in cfg.cases:
-        raise KeyError(f"unknown case {case!r}; params.yaml ch9.cases has {sorted(cfg.cases)}")
-    return train_naf(
-        make_gym(cfg, cfg.cases[case], seed), lambda vec: make_agent(cfg, vec, seed),
-        config_key(cfg, case, seed), seed=seed, episodes=cfg.episodes, n_steps=cfg.env.n_steps,
-        out_dir=out_dir, model_dir=model_dir, work_dir=work_dir, meta={"case": case, "seed": seed},
-        stats=ReachingStats(), checkpoint_every=cfg.eval.checkpoint_every, resume_every=cfg.resume_every,
-        save_checkpoints=save_checkpoints, progress=progress, stop_after=stop_after,
-        timings_path=timings_path, desc=f"{case} seed {seed}", diagnostics=diagnostics)
-
-
 @dataclass(frozen=True)
 class Member:
     """One agent of a population training: its environment (not yet seeded), episode seed,
@@ -458,36 +417,20 @@ class Member:
     timings_path: Path | None = None
 
 
-def train_naf(env: gym.Env, make_model: Callable[[Any], NAF], key: str, *, seed: int, episodes: int,
-              n_steps: int, out_dir, model_dir, work_dir, meta: dict, stats: EpisodeStats,
-              checkpoint_every: int, resume_every: int, save_checkpoints: bool = False,
-              progress: bool = True, stop_after: int | None = None, timings_path=None,
-              desc: str = "", diagnostics: bool = False) -> list[dict]:
-    """The training loop every chapter shares: ``episodes`` episodes of ``n_steps`` steps of
-    ``env`` (each reset seeded by :func:`episode_seed`), one agent from ``make_model(vec_env)``,
-    exact resume from ``work_dir`` when its state carries the same ``key``.
-
-    Writes ``weights.npz``, ``episodes.json`` (``meta`` plus the rows) and checkpoints to
-    ``out_dir``, ``model.zip`` and ``replay_buffer.pkl`` to ``model_dir``, the wall time (with
-    ``meta``) to ``timings_path``; ``diagnostics`` logs the learner's diagnostics per episode.
-    Returns the per-episode rows (fewer than ``episodes`` when
-    ``stop_after`` interrupted it; the resume state is then in ``work_dir``).
-    """
-    member = Member(env, seed, Path(out_dir), Path(model_dir), meta, stats, save_checkpoints,
-                    None if timings_path is None else Path(timings_path))
-    return train_population([member], make_model, key, episodes=episodes, n_steps=n_steps, work_dir=work_dir,
-                            checkpoint_every=checkpoint_every, resume_every=resume_every, progress=progress,
-                            stop_after=stop_after, desc=desc, diagnostics=diagnostics)[0]
-
-
 def train_population(members: list[Member], make_model: Callable[[Any], NAF], key: str, *, episodes: int,
                      n_steps: int, work_dir, checkpoint_every: int, resume_every: int, progress: bool = True,
                      stop_after: int | None = None, desc: str = "", diagnostics: bool = False) -> list[list[dict]]:
-    """:func:`train_naf` for K members at once: ``make_model(vec_env)`` builds ``NAF(n_members=K)``
-    on a VecEnv of the members' environments (member k on environment k, seeded by its own
-    ``seed``; one agent, K = 1, is :func:`train_naf`). The population resumes whole from
+    """The training loop every chapter shares, for K members at once (one agent: K = 1,
+    :func:`selfconf.rl.runs.train`): ``episodes`` episodes of ``n_steps`` steps of each member's
+    environment (each reset seeded by :func:`episode_seed` from the member's ``seed``), the learner
+    ``make_model(vec_env)`` (``NAF(n_members=K)`` on a VecEnv of the members' environments, member k
+    on environment k), exact resume from ``work_dir`` when its state carries the same ``key``;
+    ``diagnostics`` logs the learner's diagnostics per episode. The population resumes whole from
     ``work_dir``; at the end each member is exported (``NAF.export_member``) and written to its own
-    folders exactly as a single training's artifacts. Returns the rows per member.
+    folders exactly as a single training's artifacts (``weights.npz``, ``episodes.json`` with
+    ``meta``, checkpoints; ``model.zip``, ``replay_buffer.pkl``; the wall time to ``timings_path``).
+    Returns the rows per member (fewer than ``episodes`` when ``stop_after`` interrupted it; the
+    resume state is then in ``work_dir``).
     """
     torch.set_num_threads(1)
     work_dir = Path(work_dir)
@@ -529,15 +472,6 @@ def train_population(members: list[Member], make_model: Callable[[Any], NAF], ke
                                         "resumed": resumed is not None, **extra})
     shutil.rmtree(work_dir, ignore_errors=True)
     return log.rows
-
-
-def load_agent(cfg: Ch9Cfg, case: str, weights, seed: int = 0) -> tuple[NAF, Callable[[int], gym.Env]]:
-    """A NAF agent holding ``weights`` and a factory of test environments of ``case`` by seed."""
-    torch.set_num_threads(1)
-    task = cfg.cases[case]
-    model = make_agent(cfg, make_gym(cfg, task, seed), seed)
-    load_weights(model, weights)
-    return model, (lambda s: make_gym(cfg, task, s))
 
 
 def read_episodes(path) -> list[dict[str, Any]]:

@@ -159,15 +159,15 @@ def source_of(p, target: str) -> str:
     raise KeyError(f"{target!r} is not a case of ch10.table_10_2 ({[r.case for r in p.ch10.table_10_2]})")
 
 
-def train_transfer(p, target: str, source: str | None, mode: str, seed: int, *, progress: bool = True,
-                   stop_after: int | None = None, with_timings: bool = True) -> list[dict]:
-    """Train case ``target`` (of ``ch9.cases`` or ``ch10.cases``) with ``seed`` and Chapter 9's
-    settings, starting from source run ``<source>_s<seed>`` of Chapter 9 by ``mode`` (Sec 10.1),
-    or from scratch (``ex_novo``, the new cases of Sec 10.2 only: Chapter 9's own are its
-    trainings). Artifacts as a Chapter 9 training, under ``<data_dir>/ch10/``."""
-    import hashlib
+def run_spec(p, target: str, source: str | None, mode: str, seed: int):
+    """The training of case ``target`` (of ``ch9.cases`` or ``ch10.cases``) with ``seed`` and
+    Chapter 9's settings, starting from source run ``<source>_s<seed>`` of Chapter 9 by ``mode``
+    (Sec 10.1), or from scratch (``ex_novo``, the new cases of Sec 10.2 only: Chapter 9's own are
+    its trainings). Artifacts as a Chapter 9 training, under ``<data_dir>/ch10/``."""
+    from dataclasses import replace
 
-    from selfconf.rl.training import RunPaths, ReachingStats, config_key, make_agent, make_gym, train_naf
+    from selfconf.rl.avoidance import run_spec as ch9_spec
+    from selfconf.rl.training import RunPaths
 
     _check_mode(mode)
     cfg = transfer_config(p, mode)
@@ -180,19 +180,26 @@ def train_transfer(p, target: str, source: str | None, mode: str, seed: int, *, 
     elif source not in p.ch9.cases:
         raise KeyError(f"source {source!r} is not one of ch9.cases {sorted(p.ch9.cases)}")
     out = run_paths(p.data_dir, target, source, mode, seed)
+    stage = "ch10_ex_novo" if source is None else "ch10_transfer" if target in p.ch9.cases else "ch10_scalability"
+    base = ch9_spec(cfg, out, case=target, stage=stage)
     ls = p.ch10.learning_starts_after_transfer
+    make_agent = base.new_agent
     if source is None:
-        factory, info = make_transfer_agent(lambda vec: make_agent(cfg, vec, seed), mode)
+        factory, _ = make_transfer_agent(make_agent, mode)
     else:
         src = RunPaths(Path(p.data_dir), source, seed)
-        factory, info = make_transfer_agent(lambda vec: make_agent(cfg, vec, seed), mode, src.train / "weights.npz",
-                                            src.models / "replay_buffer.pkl", learning_starts=ls)
-    extra = f"{config_key(cfg, target, seed)}|{source}|{mode}|{ls}"
-    key = hashlib.sha256(extra.encode()).hexdigest()[:16]
-    return train_naf(
-        make_gym(cfg, cfg.cases[target], seed), factory, key, seed=seed, episodes=cfg.episodes,
-        n_steps=cfg.env.n_steps, out_dir=out.train, model_dir=out.models, work_dir=out.work,
-        meta={"case": target, "seed": seed, "source": source, "mode": mode}, stats=ReachingStats(),
-        checkpoint_every=cfg.eval.checkpoint_every, resume_every=cfg.resume_every, progress=progress,
-        stop_after=stop_after, timings_path=out.timings if with_timings else None,
-        desc=f"{target} {'ex novo' if source is None else f'from {source} ({mode})'} seed {seed}")
+        factory, _ = make_transfer_agent(make_agent, mode, src.train / "weights.npz",
+                                         src.models / "replay_buffer.pkl", learning_starts=ls)
+    return replace(base, make_model=factory,
+                   shaping={**base.shaping, "source": source, "mode": mode, "learning_starts_after_transfer": ls},
+                   meta={"case": target, "seed": seed, "source": source, "mode": mode},
+                   desc=f"{target} {'ex novo' if source is None else f'from {source} ({mode})'} seed {seed}")
+
+
+def train_transfer(p, target: str, source: str | None, mode: str, seed: int, *, progress: bool = True,
+                   stop_after: int | None = None, with_timings: bool = True) -> list[dict]:
+    """Train :func:`run_spec` (``target``, ``source``, ``mode``, ``seed``); returns the episode rows."""
+    from selfconf.rl import runs
+
+    return runs.train(run_spec(p, target, source, mode, seed), progress=progress, stop_after=stop_after,
+                      timings=with_timings)

@@ -5,7 +5,7 @@ V-Rep, mirrored on the real arm). This module mirrors the public API of
 :mod:`selfconf.robots.comau_smart3` (``build_mjcf(scene, env)``, :class:`VelocityLoop`, the geom /
 site / body names, ``home_qpos``, ``home_ee_position``, ``line_centre``, ``obstacle_path``,
 ``check_scene``, ``reflected_inertia``), so that :mod:`selfconf.envs.collision_avoidance` can run
-the VT6 by swapping its ``robot`` module and passing :func:`default_scene` (the Comau's
+the VT6 by swapping its ``robot`` module and passing :func:`scaled_scene` (the Comau's
 ``ch9.scene`` is out of the VT6's reach and is rejected by :func:`check_scene`).
 
 Kinematics: exactly the standard-DH table ``DH`` (a, alpha, d, theta offset)
@@ -76,7 +76,7 @@ gravity                          compensated (``gravcomp``)      ours. NB with t
                                                                 Table 13.1's 50 N m: with gravity
                                                                 compensated, the table's torques
                                                                 are the budget for motion
-scene                            :func:`default_scene`          ours: Sec 9.3 scaled to the reach
+scene                            ``ch13.scene``                 ours: Sec 9.3 scaled to the reach
 ===============================  =============================  =====================================
 
 As in the Comau model, contacts are disabled (the capsules serve ``mujoco.mj_geomDistance``, the
@@ -99,7 +99,7 @@ import math
 import mujoco
 import numpy as np
 
-from selfconf.config import EnvCfg, SceneCfg, TaskCfg
+from selfconf.config import EnvCfg, SceneCfg, TaskCfg, VT6AreaCfg, VT6SceneCfg
 from selfconf.robots.comau_smart3 import VelocityLoop, line_centre, obstacle_path, reflected_inertia
 
 __all__ = [
@@ -107,7 +107,7 @@ __all__ = [
     "PEDESTAL_HEIGHT", "ARMATURE", "MASS", "RADIUS", "COLLISION_GEOMS", "EE_SITE", "FLANGE_SITE",
     "TARGET_BODY", "TARGET_SITE", "OBSTACLE_BODY", "OBSTACLE_GEOM", "LINE_GEOM", "joint_limits",
     "velocity_limits", "dh_transform", "fk", "dh_frames", "ee_position", "home_qpos",
-    "home_ee_position", "line_centre", "obstacle_path", "default_scene", "scaled_task",
+    "home_ee_position", "line_centre", "obstacle_path", "scaled_scene", "scaled_task",
     "check_scene", "ik_position", "reflected_inertia", "VelocityLoop", "build_mjcf",
     "BODIES", "MAX_REACH", "shoulder_height",
 ]
@@ -240,32 +240,16 @@ def shoulder_height() -> float:
 # ---------------------------------------------------------------------------------------------
 # The scene of Sec 9.3 scaled to the VT6
 # ---------------------------------------------------------------------------------------------
-def default_scene(base: SceneCfg) -> SceneCfg:
-    """The Sec 9.3 scene scaled to the VT6's reach (ours; the Comau's in parentheses).
-
-    The lengths scale by about 0.63 (the arms' a2 + d4 ratio, 0.82 / 1.31): line 1.4 x 0.25 m
-    (2.25 x 0.4), its centre 0.45 m in front of the shoulder (0.80), obstacle path 1.4 m (2.25)
-    at x = 0.35 m, 0.25 m in front of the shoulder (0.40), 0.075 m above the line (0.175; lower here so that the home pose clears the
-    sphere by 0.04 m), obstacle radius 0.13 m (0.25). Kept from the thesis: the line height
-    0.875 m (the pedestal sets the shoulder under it) and the obstacle speed 0.2 m/s. The fixed
-    target is 0.34 m from the home end-effector (0.60). The obstacle's random motion and its
-    contacts are ``base``'s (Chapter 9's scene, ``ch9.scene``).
-    """
-    return base.model_copy(update=dict(line_width=1.4, line_depth=0.25, line_height=0.875, line_x=0.55,
-                                       target_distance=0.34, obstacle_radius=0.13, obstacle_speed=0.2,
-                                       path_length=1.4, path_x=0.35, path_z=0.95))
+def scaled_scene(base: SceneCfg, lengths: VT6SceneCfg) -> SceneCfg:
+    """Chapter 9's scene ``base`` with the VT6's ``lengths`` (``ch13.scene``: Sec 9.3 scaled to the
+    reach, ours); the obstacle's random motion and its contacts stay ``base``'s."""
+    return base.model_copy(update=lengths.model_dump())
 
 
-def scaled_task(task: TaskCfg) -> TaskCfg:
-    """``task`` with Chapter 10's obstacle region (Cases 6-7) scaled to :func:`default_scene`.
-
-    The Comau's area, 1.3 m x 0.75 m centred 0.65 m in front of its shoulder (x = 0.8 m), becomes
-    0.8 m x 0.45 m centred 0.4 m in front of the VT6's (x = 0.5 m, over the line's near half and
-    the path); the volume's heights (1.05, 1.55) m, from the path height up, become (0.95, 1.25) m
-    (ours, scaled as :func:`default_scene`). The rest of ``task`` is kept.
-    """
-    scaled = {"obstacle_area": (0.45, 0.8), "obstacle_area_x": 0.5, "obstacle_height": (0.95, 1.25)}
-    return task.model_copy(update={k: v for k, v in scaled.items() if getattr(task, k) is not None})
+def scaled_task(task: TaskCfg, area: VT6AreaCfg) -> TaskCfg:
+    """``task`` with Chapter 10's obstacle region (Cases 6-7) replaced by ``area`` (``ch13.area``:
+    scaled to :func:`scaled_scene`), for the keys ``task``'s motion uses; the rest is kept."""
+    return task.model_copy(update={k: v for k, v in area.model_dump().items() if getattr(task, k) is not None})
 
 
 def _xyz(p) -> str:
@@ -292,7 +276,7 @@ def check_scene(scene: SceneCfg, tol: float = 0.01, reach_margin: float = 0.05) 
             f"scene: the line centre ({scene.line_x}, 0, {scene.line_height}) is {d:.3f} m from the "
             f"home end-effector {_xyz(home)}; Sec 9.4 asks for "
             f"target_distance={scene.target_distance} m (+-{tol}): change line_x or target_distance "
-            f"(the Epson VT6 needs its own scene: selfconf.robots.epson_vt6.default_scene(ch9.scene))")
+            f"(the Epson VT6 needs its own scene: selfconf.robots.epson_vt6.scaled_scene(ch9.scene, ch13.scene))")
     near_edge = scene.line_x - 0.5 * scene.line_depth
     if not (A1 < scene.path_x < near_edge + scene.obstacle_radius):
         raise ValueError(f"scene: path_x={scene.path_x} is not between the robot and the line "
@@ -516,7 +500,7 @@ def _xml(scene: SceneCfg, env: EnvCfg, kv: np.ndarray) -> str:
 
 @functools.lru_cache(maxsize=16)
 def build_mjcf(scene: SceneCfg, env: EnvCfg) -> str:
-    """The MJCF (XML string) of the VT6 in ``scene`` (use :func:`default_scene`).
+    """The MJCF (XML string) of the VT6 in ``scene`` (use :func:`scaled_scene`).
 
     Velocity actuators: kv_i = ``env.velocity_gain`` * M_ii(q = 0), the schedule of
     :class:`VelocityLoop` at home (which a simulation must keep applying); force ranges are

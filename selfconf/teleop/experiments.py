@@ -19,7 +19,8 @@ import numpy as np
 from selfconf.config import Params
 from selfconf.robots import ur5
 from selfconf.teleop.bags import read_set, write_set
-from selfconf.teleop.training import P_TARGET, Q, TRACE_KEYS, operator_dir, policy_controller, run_references
+from selfconf.rl.runs import greedy
+from selfconf.teleop.training import P_TARGET, Q, TRACE_KEYS, operator_dir, run_references
 
 CONTROLLERS = ("drl", "mpc")
 
@@ -71,7 +72,7 @@ def experiment_set(p: Params, policy, name: str, live: str, source: str) -> tupl
     c = p.ch12
     refs = read_set(operator_dir(p.data_dir, source), c.operator)
     mpc = make_mpc(p)
-    act_drl = policy_controller(policy)
+    act_drl = greedy(policy)
     replay = "mpc" if live == "drl" else "drl"
     res_live, s_live, fail_live = _run(live, act_drl, mpc, refs, p)
     rec_dir = experiments_dir(p.data_dir) / f"{name}_recorded"

@@ -3,9 +3,8 @@ closed-loop runs of a controller on operator references (Secs 12.3.1, 12.5).
 
 Training: ``ch12.episodes`` episodes of ``ch12.env.n_steps`` steps; each episode plays a segment of
 the training recordings chosen at random (:func:`selfconf.teleop.operator.training_reference`: 5 s
-idle at its first point, then the motion), through the loop every chapter shares
-(:func:`selfconf.rl.training.train_naf`: same artifacts, seeding and exact resume as Chapter 9),
-under ``<data_dir>/ch12/``.
+idle at its first point, then the motion; :func:`run_spec`), trained by :func:`selfconf.rl.runs.train`
+(same artifacts, seeding and exact resume as Chapter 9), under ``<data_dir>/ch12/``.
 
 Runs (:func:`run_references`): any controller (a batch of observations -> a batch of qdot*) on a
 list of references, side by side, one call per control step; per run the indices R_n (12.2) over
@@ -16,18 +15,17 @@ distance and RMS tracking error, and, when asked, the traces behind Figures 12.4
 from __future__ import annotations
 
 import hashlib
-import json
 import time
 from pathlib import Path
 from typing import Callable, Sequence
 
 import numpy as np
-import torch
 
 from selfconf.config import Ch12Cfg
 from selfconf.envs import teleoperation as tel
 from selfconf.rl.naf import NAF
-from selfconf.rl.training import ReachingStats, RunPaths, load_weights, make_naf, train_naf
+from selfconf.rl.runs import RunSpec, load_agent
+from selfconf.rl.training import RunPaths
 from selfconf.teleop.operator import training_reference
 
 CHAPTER = "ch12"
@@ -58,14 +56,6 @@ def data_digest(recordings: Sequence[np.ndarray]) -> str:
     return h.hexdigest()[:16]
 
 
-def config_key(cfg: Ch12Cfg, seed: int, recordings: Sequence[np.ndarray]) -> str:
-    """Hash of everything that shapes a training: a resume guard."""
-    parts = {"seed": seed, "episodes": cfg.episodes, "reward": cfg.reward.model_dump(), "env": cfg.env.model_dump(),
-             "naf": cfg.naf.model_dump(), "scene": cfg.scene.model_dump(), "idle_s": cfg.operator.idle_s,
-             "data": data_digest(recordings)}
-    return hashlib.sha256(json.dumps(parts, sort_keys=True, default=list).encode()).hexdigest()[:16]
-
-
 def make_training_env(cfg: Ch12Cfg, recordings: Sequence[np.ndarray], seed: int):
     """The Gymnasium training environment: random segments of ``recordings`` per episode."""
     n, idle = cfg.env.n_steps, idle_steps(cfg)
@@ -74,28 +64,24 @@ def make_training_env(cfg: Ch12Cfg, recordings: Sequence[np.ndarray], seed: int)
                             cfg.reward, seed)
 
 
-def train(cfg: Ch12Cfg, recordings: Sequence[np.ndarray], seed: int, paths: RunPaths, *, progress: bool = True,
-          stop_after: int | None = None) -> list[dict]:
-    """Train NAF on the teleoperation task (Sec 12.3); returns the per-episode rows."""
-    return train_naf(
-        make_training_env(cfg, recordings, seed), lambda vec: make_naf(cfg.naf, vec, seed),
-        config_key(cfg, seed, recordings), seed=seed, episodes=cfg.episodes, n_steps=cfg.env.n_steps,
-        out_dir=paths.train, model_dir=paths.models, work_dir=paths.work, meta={"run": RUN, "seed": seed},
-        stats=ReachingStats(), checkpoint_every=cfg.episodes, resume_every=cfg.resume_every,
-        progress=progress, stop_after=stop_after, timings_path=paths.timings, desc=f"ch12 seed {seed}")
+def run_spec(cfg: Ch12Cfg, recordings: Sequence[np.ndarray], seed: int, paths: RunPaths) -> RunSpec:
+    """The training of the teleoperation agent on ``recordings`` with ``seed`` (Sec 12.3), its
+    artifacts at ``paths``."""
+    return RunSpec(
+        paths=paths, seed=seed, make_env=lambda s: make_training_env(cfg, recordings, s), naf=cfg.naf,
+        episodes=cfg.episodes, n_steps=cfg.env.n_steps,
+        shaping={"reward": cfg.reward, "env": cfg.env, "scene": cfg.scene, "idle_s": cfg.operator.idle_s,
+                 "data": data_digest(recordings)},
+        meta={"run": RUN, "seed": seed}, stage="ch12_train", checkpoint_every=cfg.episodes,
+        resume_every=cfg.resume_every, desc=f"ch12 seed {seed}")
 
 
 def load_policy(cfg: Ch12Cfg, weights, seed: int = 0) -> NAF:
-    """A NAF teleoperation agent holding ``weights`` (a training's ``weights.npz``)."""
-    torch.set_num_threads(1)
+    """A NAF teleoperation agent holding ``weights`` (a training's ``weights.npz``), on an
+    environment that needs no recordings."""
     ref = np.zeros((cfg.env.n_steps, 3))
     env = tel.make_gym_env(tel.fixed_reference(ref), cfg.env.n_steps, cfg.scene, cfg.env, cfg.reward, seed)
-    return load_weights(make_naf(cfg.naf, env, seed), weights)
-
-
-def policy_controller(model: NAF) -> Callable[[np.ndarray], np.ndarray]:
-    """The deterministic policy mu(x) as a batch controller."""
-    return lambda obs: model.predict(obs, deterministic=True)[0]
+    return load_agent(cfg.naf, env, seed, weights, made_by="ch12_train")
 
 
 #: Slices of the flattened observation (12.1).
