@@ -1075,6 +1075,7 @@ stages:
       - selfconf/teleop/rewards.py
       - selfconf/teleop/training.py
       - selfconf/rl/runs.py
+      - selfconf/bagio.py
     params:
       - ch12.operator
       - ch12.scene
@@ -1121,6 +1122,7 @@ stages:
       - selfconf/robots/__init__.py
       - selfconf/teleop/__init__.py
       - selfconf/rl/runs.py
+      - selfconf/bagio.py
     params:
       - ch12.episodes
       - ch12.resume_every
@@ -1169,6 +1171,7 @@ stages:
       - selfconf/teleop/__init__.py
       - selfconf/teleop/operator.py
       - selfconf/rl/runs.py
+      - selfconf/bagio.py
     params:
       - ch12.reward
       - ch12.env
@@ -1216,6 +1219,7 @@ stages:
       - selfconf/teleop/__init__.py
       - selfconf/teleop/operator.py
       - selfconf/rl/runs.py
+      - selfconf/bagio.py
     params:
       - ch12.reward
       - ch12.env
@@ -1270,6 +1274,7 @@ stages:
       - selfconf/teleop/rewards.py
       - selfconf/teleop/training.py
       - selfconf/rl/runs.py
+      - selfconf/bagio.py
     params:
       - ch12.seeds
       - ch12.eval
@@ -1371,6 +1376,7 @@ stages:
       - selfconf/teleop/__init__.py
       - selfconf/teleop/bags.py
       - selfconf/rl/runs.py
+      - selfconf/bagio.py
     params:
       - ch9.env
       - ch9.reward
@@ -1432,6 +1438,7 @@ stages:
       - selfconf/teleop/__init__.py
       - selfconf/teleop/bags.py
       - selfconf/rl/runs.py
+      - selfconf/bagio.py
     params:
       - ch9.env
       - ch9.scene

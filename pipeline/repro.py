@@ -14,8 +14,10 @@ Modes:
 
 DVC runs one stage at a time, and parallel ``dvc queue`` workers can fail silently
 (architecture.md). So the members of each matrix stage (independent of each other) run their own
-``cmd`` from dvc.yaml in ``--jobs`` worker processes and each finished one is recorded with ``dvc
-commit`` (which hashes its deps and outs exactly as ``dvc repro`` would); other stages run through
+``cmd`` from dvc.yaml in ``--jobs`` worker processes and the finished ones are recorded with ``dvc
+commit`` (which hashes deps and outs exactly as ``dvc repro`` would), every member finished
+meanwhile in the same call (:class:`Recorder`: each DVC call parses and rewrites the whole of
+``dvc.lock``, its main cost here); other stages run through
 ``dvc repro --single-item``. Stages run in dependency order, cheapest ready stage first (so the
 Chapter 2 and 5 stages come before hours of training). Cost estimates come from the wall times
 this runner records (``data/logs/stage_seconds.json``), else from the ones measured for the
@@ -353,6 +355,55 @@ def make_backend(name: str, jobs: int, retries: int):
     return RayBackend(jobs, retries)
 
 
+def dvc_commit(addresses: list[str]) -> int:
+    """``dvc commit`` of ``addresses`` in one call (one parse and rewrite of dvc.lock)."""
+    return subprocess.run([sys.executable, "-m", "dvc", "commit", "-f", "-q", *addresses]).returncode
+
+
+class Recorder:
+    """Records finished matrix members in dvc.lock, several per call of ``commit``: the member that
+    finds nobody recording records every member finished so far, and goes on with those that
+    finish meanwhile; the others return at once. Only one call runs at a time, so members never
+    wait on each other's DVC lock. :attr:`failed` lists the members whose record failed."""
+
+    def __init__(self, commit=dvc_commit, tries: int = COMMIT_TRIES, wait_s: float = 5.0):
+        self.commit, self.tries, self.wait_s = commit, tries, wait_s
+        self.lock = threading.Lock()
+        self.pending: list[str] = []
+        self.failed: list[str] = []
+        self.calls = 0
+        self.stopping = False
+        self._busy = False
+
+    def add(self, address: str) -> None:
+        """Record ``address`` (its run succeeded), now or within the call that is running."""
+        with self.lock:
+            self.pending.append(address)
+            if self._busy:
+                return
+            self._busy = True
+        while True:
+            with self.lock:
+                batch, self.pending = self.pending, []
+                if not batch:
+                    self._busy = False
+                    return
+            rc = 1
+            try:
+                for _ in range(self.tries):
+                    self.calls += 1
+                    rc = self.commit(batch)
+                    if rc == 0 or self.stopping:
+                        break
+                    time.sleep(self.wait_s)
+            finally:
+                if rc:
+                    with self.lock:
+                        self.failed.extend(batch)
+                        if sys.exc_info()[0] is not None:  # interrupted: leave the others to the next run
+                            self._busy = False
+
+
 class Runner:
     """Runs steps' members through a backend, records them, and shows one progress line."""
 
@@ -361,6 +412,7 @@ class Runner:
 
         self.steps, self.jobs, self.force = steps, jobs, force
         self.backend = backend or LocalBackend()
+        self.recorder = Recorder()
         self.lock = threading.Lock()
         self.stopping = False
         self.done_runs = 0
@@ -371,28 +423,20 @@ class Runner:
         self.bar = tqdm(total=round(total), unit="s", unit_scale=False, dynamic_ncols=True, smoothing=0.05,
                         bar_format="{desc} |{bar}| ETA {remaining}", file=sys.stderr)
 
-    def _commit(self, address: str) -> int:
-        rc = 1
-        for _ in range(COMMIT_TRIES):  # another member may hold DVC's lock briefly
-            rc = subprocess.run([sys.executable, "-m", "dvc", "commit", "-f", "-q", address]).returncode
-            if rc == 0 or self.stopping:
-                break
-            time.sleep(5)
-        return rc
-
     def run_member(self, step: Step, address: str) -> tuple[str, int]:
         LOG_DIR.mkdir(parents=True, exist_ok=True)
         log_path = LOG_DIR / f"{address.replace('@', '_')}.log"
         t0 = time.perf_counter()
         if step.parallel:
             rc = self.backend.run(step.cmds[address], log_path, step.outs[address])
-            rc = self._commit(address) if rc == 0 and not self.stopping else rc
         else:
             args = [sys.executable, "-m", "dvc", "repro", "--single-item", *(["-f"] if self.force else []), address]
             rc = self.backend.run(args, log_path, step.outs[address])
         secs = time.perf_counter() - t0
         if rc == 0:
             _record_time(address, secs)
+        if step.parallel and rc == 0 and not self.stopping:
+            self.recorder.add(address)  # in dvc.lock before this future is done (the step waits for all)
         with self.lock:
             self.done_runs += 1
             est = step.seconds.get(address)
@@ -425,7 +469,7 @@ class Runner:
                 pool.shutdown(wait=True, cancel_futures=True)
                 raise Interrupted from None
             pool.shutdown()
-            failed = [a for a, rc in results if rc]
+            failed = [a for a, rc in results if rc] + [a for a in self.recorder.failed if a in todo]
             if failed:
                 return failed
         self.bar.set_description_str(f"stage {len(self.steps)}/{len(self.steps)} · runs {self.total_runs}/{self.total_runs}")
@@ -434,6 +478,7 @@ class Runner:
     def stop(self) -> None:
         with self.lock:
             self.stopping = True
+        self.recorder.stopping = True
         self.backend.stop()
 
 

@@ -1074,6 +1074,11 @@ class Params(Strict):
             if sc.policy != "ch11" and not sc.policy.startswith(f"{sc.case}_from_"):
                 raise ValueError(f"ch11.scenarios.{name}.policy {sc.policy!r} must be a Chapter 10 run of "
                                  f"{sc.case} ('{sc.case}_from_<source>_<mode>') or 'ch11'")
+            case = self.ch10.cases[sc.case]
+            if sc.two_obstacles and (case.obstacle_area is None or case.target == "conveyor"):
+                raise ValueError(f"ch11.scenarios.{name}: a two-obstacle scene needs a case whose obstacle moves in "
+                                 f"an obstacle_area (random_plane or random_3d) and whose target is not the conveyor; "
+                                 f"ch10.cases.{sc.case} has obstacle {case.obstacle!r}, target {case.target!r}")
         ab = self.ch9_ablation
         if ab is not None:
             unknown = [c for c in ab.cases if c not in self.ch9.cases]

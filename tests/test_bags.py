@@ -9,13 +9,14 @@ import pytest
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 
 from conftest import repo_params
+from selfconf.bagio import typestore
 from selfconf.teleop import bags
 from selfconf.teleop import operator as op
 
 P = repo_params()
 
 CFG = P.ch12.operator
-TS = bags._typestore()
+TS = typestore()
 
 
 @pytest.fixture(scope="module")

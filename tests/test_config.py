@@ -319,3 +319,11 @@ def test_ch13_naf_and_scene_are_written_in_params_yaml(base):
     epson_vt6.check_scene(scene)  # within the VT6's reach, target where Sec 9.4 puts it
     task = epson_vt6.scaled_task(p.ch10.cases[p.ch13.case], p.ch13.area)
     assert task.obstacle_area == p.ch13.area.obstacle_area and task.obstacle_height is None
+
+
+def test_a_two_obstacle_scenario_needs_a_case_with_an_obstacle_area(base):
+    """Checked when params.yaml is read, before any stage builds the scene (Case 5: conveyor target,
+    obstacle on its Chapter 9 path, no area for the box)."""
+    msg = _error(_set(base, "ch11.scenarios.C.case", "case5"))
+    assert "ch11.scenarios.C: a two-obstacle scene needs a case whose obstacle moves in an obstacle_area" in msg, msg
+    assert "ch10.cases.case5 has obstacle 'random', target 'conveyor'" in msg, msg

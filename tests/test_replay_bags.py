@@ -12,9 +12,9 @@ from rosbags.typesys import Stores, get_typestore
 
 from selfconf.replay import bags
 from selfconf.replay.bags import Stream, read_joint_states, read_points, write_run_bag
-from selfconf.teleop.bags import _typestore, stamps_ns
+from selfconf.bagio import stamps_ns, typestore
 
-TS2, TS1 = _typestore(), get_typestore(Stores.ROS1_NOETIC)
+TS2, TS1 = typestore(), get_typestore(Stores.ROS1_NOETIC)
 JS = bags.JOINT_MSGTYPE
 T0 = 1_700_000_000_000_000_000
 RNG = np.random.default_rng(13)

@@ -190,3 +190,39 @@ def test_ctrl_c_stops_the_runs_with_one_line(project, backend):
         except OSError:
             pass
     assert not left, f"training processes left running: {left}"
+
+
+def test_finished_members_are_recorded_several_per_dvc_call():
+    """The runner's Recorder: members finishing while one `dvc commit` runs go into the next call,
+    so 8 members take far fewer than 8 calls; every member is recorded exactly once, and a failed
+    call reports its members."""
+    import threading
+
+    sys.path.insert(0, str(ROOT / "pipeline"))
+    from repro import Recorder
+
+    calls, gate = [], threading.Event()
+
+    def commit(batch):
+        calls.append(list(batch))
+        if len(calls) == 1:
+            gate.wait(10)  # the first call is slow: the other members finish meanwhile
+        return 0
+
+    rec = Recorder(commit, tries=1, wait_s=0)
+    first = threading.Thread(target=rec.add, args=("m0",))
+    first.start()
+    while not calls:
+        time.sleep(0.01)
+    others = [threading.Thread(target=rec.add, args=(f"m{i}",)) for i in range(1, 8)]
+    for th in others:
+        th.start()
+    for th in others:
+        th.join(10)  # they return at once: the running call's member records them
+    gate.set()
+    first.join(10)
+    assert calls[0] == ["m0"] and len(calls) == 2 and sorted(calls[1]) == [f"m{i}" for i in range(1, 8)], calls
+    assert not rec.failed and not rec.pending
+    bad = Recorder(lambda batch: 1, tries=2, wait_s=0)
+    bad.add("x")
+    assert bad.failed == ["x"] and bad.calls == 2

@@ -17,6 +17,12 @@ def huber(d, delta: float):
     return np.where(d < delta, 0.5 * d * d, delta * (d - 0.5 * delta))
 
 
+def action_term(u) -> np.ndarray:
+    """R_A = ||u||^2 of (9.8) over the last axis (the joints)."""
+    u = np.asarray(u, dtype=float)
+    return np.sum(u * u, axis=-1)
+
+
 def obstacle_term(d_obstacle, d_ref: float, p: float):
     """(d_ref / (d_O + d_ref))^p of (9.9); d_O <= 0 (contact or penetration) gives 1."""
     d = np.maximum(np.asarray(d_obstacle, dtype=float), 0.0)
@@ -37,8 +43,7 @@ def reward_terms(d_target, u, d_obstacle, cfg: RewardCfg):
     a collision far from the target is not penalised less than one near it.
     """
     r_t = huber(d_target, cfg.delta)
-    u = np.asarray(u, dtype=float)
-    r_a = np.sum(u * u, axis=-1)
+    r_a = action_term(u)
     r_o = np.maximum(cfg.k_r * r_t / cfg.c3, obstacle_term(d_obstacle, cfg.d_ref, cfg.p))
     return r_t, r_a, r_o
 

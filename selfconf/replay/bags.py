@@ -36,8 +36,7 @@ from rosbags.rosbag2 import ReaderError as Reader2Error
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from selfconf.artifacts import ArtifactError
-from selfconf.teleop.bags import MSGTYPE as POINT_MSGTYPE
-from selfconf.teleop.bags import _points, _typestore
+from selfconf.bagio import POINT_MSGTYPE, point_array, typestore
 
 JOINT_MSGTYPE = "sensor_msgs/msg/JointState"
 #: Message type, header frame_id and data columns of each stream kind (frames are ours).
@@ -78,7 +77,7 @@ def _check_stream(what: str, s: Stream) -> tuple[str, np.ndarray, np.ndarray, tu
     if s.kind == "point":
         if s.names is not None:
             raise ValueError(f"{what}: names are only for joint_state streams")
-        data, names = _points(s.data, what), ()
+        data, names = point_array(s.data, what), ()
     else:
         names = tuple(DEFAULT_JOINTS if s.names is None else s.names)
         if not names or len(set(names)) != len(names) or not all(isinstance(n, str) and n for n in names):
@@ -106,7 +105,7 @@ def write_run_bag(path, streams: dict[str, Stream]) -> Path:
         if not isinstance(topic, str) or not topic:
             raise ValueError(f"run bag {path}: topic names must be non-empty strings, got {topic!r}")
         checked[topic] = _check_stream(f"run bag {path}: topic {topic!r}", Stream(*streams[topic]))
-    ts = _typestore()
+    ts = typestore()
     t = ts.types
     header, time = t["std_msgs/msg/Header"], t["builtin_interfaces/msg/Time"]
 
@@ -146,7 +145,7 @@ def _read(path, topic: str, msgtype: str, extract: Callable) -> tuple[np.ndarray
     if not path.exists():
         raise FileNotFoundError(f"bag {path}: does not exist")
     try:
-        reader = AnyReader([path], default_typestore=_typestore())
+        reader = AnyReader([path], default_typestore=typestore())
         reader.open()
     except _READ_ERRORS as err:
         raise ArtifactError(path, f"not a readable rosbag ({type(err).__name__}: {err})") from err

@@ -23,40 +23,20 @@ publish at another rate or with jitter; ours). Every problem raises ``FileNotFou
 
 from __future__ import annotations
 
-import functools
 import shutil
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
 from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer
-from rosbags.typesys import Stores, get_typestore
 
 from selfconf.artifacts import ArtifactError
+from selfconf.bagio import POINT_MSGTYPE, point_array, stamps_ns, typestore
 from selfconf.config import OperatorCfg
 
-MSGTYPE = "geometry_msgs/msg/PointStamped"
+MSGTYPE = POINT_MSGTYPE  #: the operator bags' message type
 #: Bag files other than directories that :func:`read_set` takes (raw storage files).
 STORAGE_SUFFIXES = (".mcap", ".db3")
-
-
-@functools.lru_cache(maxsize=1)
-def _typestore():
-    return get_typestore(Stores.ROS2_HUMBLE)
-
-
-def stamps_ns(n: int, rate_hz: float, t0_ns: int = 0) -> np.ndarray:
-    """Stamps (n,) int64 ns of a uniform 1/rate_hz grid from t0_ns: t0 + round(k 1e9 / rate)."""
-    return int(t0_ns) + np.round(np.arange(int(n)) * (1e9 / rate_hz)).astype(np.int64)
-
-
-def _points(points, what: str) -> np.ndarray:
-    p = np.asarray(points, dtype=np.float64)
-    if p.ndim != 2 or p.shape[1] != 3 or len(p) == 0:
-        raise ValueError(f"{what}: points must be a non-empty (n, 3) array, got shape {p.shape}")
-    if not np.isfinite(p).all():
-        raise ValueError(f"{what}: points are not all finite")
-    return p
 
 
 # ----------------------------------------------------------------------------------------------
@@ -67,10 +47,10 @@ def write_bag(path, points, cfg: OperatorCfg, t0_ns: int = 0) -> Path:
     """Write ``points`` (n, 3), m, as one MCAP rosbag2 directory at ``path`` (which must not exist):
     n PointStamped messages on ``cfg.topic`` at ``t0_ns + k / cfg.rate_hz``. Returns ``path``."""
     path = Path(path)
-    p = _points(points, f"operator bag {path}")
+    p = point_array(points, f"operator bag {path}")
     if path.exists():
         raise FileExistsError(f"operator bag {path}: exists already (bags are never overwritten)")
-    ts = _typestore()
+    ts = typestore()
     msg_cls, header_cls = ts.types[MSGTYPE], ts.types["std_msgs/msg/Header"]
     time_cls, point_cls = ts.types["builtin_interfaces/msg/Time"], ts.types["geometry_msgs/msg/Point"]
     stamps = stamps_ns(len(p), cfg.rate_hz, t0_ns)
@@ -103,7 +83,7 @@ def write_set(directory, trajectories: Sequence[np.ndarray], cfg: OperatorCfg, p
 
 def _messages(path: Path, cfg: OperatorCfg) -> tuple[np.ndarray, np.ndarray, set[str]]:
     """(stamps ns (n,), points (n, 3), frame ids) of the topic's messages, in bag order."""
-    ts = _typestore()
+    ts = typestore()
     try:
         reader = Reader(path)
         reader.open()

@@ -13,13 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from selfconf.config import RewardCfg
-from selfconf.envs.reward import huber
-
-
-def action_term(u) -> np.ndarray:
-    """R_A = ||u||^2 of (9.8) over the last axis (one home: :func:`selfconf.envs.reward.reward_terms`)."""
-    u = np.asarray(u, dtype=float)
-    return np.sum(u * u, axis=-1)
+from selfconf.envs.reward import action_term, huber
 
 
 def tracking_reward(d_target, u, cfg: RewardCfg):
