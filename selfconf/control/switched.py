@@ -51,6 +51,7 @@ MODE_SWITCHED, MODE_DEC, MODE_CEN = 0, 1, 2
 MODE_EXTERNAL = 3
 MODES = {"sw": MODE_SWITCHED, "dec": MODE_DEC, "cen": MODE_CEN}
 METHOD_ISM, METHOD_ADRC = 0, 1
+METHODS = {"ism": METHOD_ISM, "adrc": METHOD_ADRC}
 MAX_SWITCHES = 4096
 
 #: Names of the logged signals (each (n_log, n) except t, sigma, J, which are (n_log,)).
@@ -104,15 +105,39 @@ def new_accumulators(n):
             np.zeros(n), np.zeros(n))
 
 
+def plant_args(robot, k_r, k_r_nominal, B_bar) -> tuple:
+    """The plant as the kernels take it (:data:`PLANT_FIELDS`): the planar robot's compiled model
+    and drive inertias, the reduction ratios at every step ``k_r`` (n_steps, n), the nominal ones
+    the centralized model assumes, and the frozen link inertia of the decentralized structure."""
+    return (robot.robot, robot.rp, robot.F_v, robot.F_s, robot.J_m, np.ascontiguousarray(k_r, dtype=float),
+            np.asarray(k_r_nominal, float), np.asarray(B_bar, float))
+
+
+#: What :func:`plant_args` packs, in order.
+PLANT_FIELDS = ("robot", "rp", "F_v", "F_s", "J_m", "k_r", "k_r_nom", "B_bar")
+#: What :func:`law_args` packs, in order.
+LAW_FIELDS = ("dec_K", "dec_KP", "dec_KD", "cen_K", "cen_KP", "cen_KD", "lam", "mu", "dec_torque", "fric_scale",
+              "P_up", "P_down", "T_dw", "mode", "method", "w_dec", "w_cen", "t_transient", "bumpless")
+
+
+def law_args(ctrl, mode: int, method: int, t_transient: float, bumpless: bool) -> tuple:
+    """The control law of a ``ControllerCfg`` as the kernels take it (:data:`LAW_FIELDS`): both
+    structures' gains, the ISM filter, the switching block (5.37), ``mode`` (``MODE_*``) and
+    ``method`` (``METHOD_ISM`` or ``METHOD_ADRC``) with its observer bandwidths; ``bumpless``:
+    whether an entering structure starts with a continuous torque."""
+    return (*gain_arrays(ctrl), float(ctrl.mu), ctrl.dec_domain == "torque", 1.0 - ctrl.friction_model_error,
+            float(ctrl.switching.P_up), float(ctrl.switching.P_down), float(ctrl.switching.T_dw), int(mode),
+            int(method), float(ctrl.adrc.omega_o_dec), float(ctrl.adrc.omega_o_cen), float(t_transient),
+            bool(bumpless))
+
+
 @njit(cache=True)
-def run_segment(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, qr, qdr, qddr, dt,
-                dec_K, dec_KP, dec_KD, cen_K, cen_KP, cen_KD, lam, mu, dec_torque, fric_scale,
-                P_up, P_down, T_dw, mode, method, w_dec, w_cen, t_transient, bumpless,
-                st, acc, k0, k1, log_every, L_t, L_sigma, L_J, L, sw_t, sw_to):
-    """Advance the closed loop over reference steps k0 <= k < k1 from state ``st``
-    (:func:`new_state`, updated in place), adding to the accumulators ``acc`` and writing the logs
-    of the steps with k % log_every == 0 at row k // log_every - k0 // log_every of L_* (sized
-    for the segment by the caller).
+def run_segment(plant, law, qr, qdr, qddr, dt, st, acc, k0, k1, log_every, logs):
+    """Advance the closed loop of ``plant`` (:func:`plant_args`) under ``law`` (:func:`law_args`)
+    over reference steps k0 <= k < k1 from state ``st`` (:func:`new_state`, updated in place),
+    adding to the accumulators ``acc`` and writing the logs (L_t, L_sigma, L_J, L, sw_t, sw_to) of
+    the steps with k % log_every == 0 at row k // log_every - k0 // log_every of L_* (sized for the
+    segment by the caller).
 
     The structure is F[F_SIGMA]; with ``mode == MODE_SWITCHED`` the switching block (5.37) may
     change it after each step (recorded in sw_t, sw_to); other modes keep it. A caller that sets
@@ -120,6 +145,10 @@ def run_segment(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, qr, qdr, qddr, dt
     Returns J (5.36) of the last step.
     """
     n = qr.shape[1]
+    (robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar) = plant
+    (dec_K, dec_KP, dec_KD, cen_K, cen_KP, cen_KD, lam, mu, dec_torque, fric_scale,
+     P_up, P_down, T_dw, mode, method, w_dec, w_cen, t_transient, bumpless) = law
+    (L_t, L_sigma, L_J, L, sw_t, sw_to) = logs
     (q, qd, qdd, tau, tau_prev, v, phi, Sig, s, z1, z2, z3, u1, t_last_arr, F) = st
     (acc_e2, acc_tau2, acc_eta1, acc_eta2, acc_ed2, acc_edd2, cnt, max_Sigma, max_Sigma_after) = acc
     B = np.zeros((n, n))
@@ -199,7 +228,7 @@ def run_segment(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, qr, qdr, qddr, dt
         for i in range(n):
             e = qr[k, i] - q[i]
             ed = qdr[k, i] - qd[i]
-            if method == 0:
+            if method == METHOD_ISM:
                 Sig[i] = s[i] + phi[i]
                 u1[i] = K[i] * _sgn(Sig[i])
                 acc_cmd[i] = qddr[k, i] + KD[i] * ed + KP[i] * e
@@ -208,13 +237,13 @@ def run_segment(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, qr, qdr, qddr, dt
         if sigma == 1:
             for i in range(n):
                 w = _input_weight(1, dec_torque, m_dec[i])
-                if method == 0:
+                if method == METHOD_ISM:
                     tau[i] = m_dec[i] * qddr[k, i] + w * (acc_cmd[i] - qddr[k, i] + v[i])
                 else:
                     tau[i] = m_dec[i] * qddr[k, i] + w * (acc_cmd[i] - qddr[k, i]) - m_dec[i] * z3[i]
         else:
             for i in range(n):
-                if method == 0:
+                if method == METHOD_ISM:
                     tmp[i] = acc_cmd[i] + v[i]
                 else:
                     tmp[i] = acc_cmd[i] - z3[i]
@@ -227,7 +256,7 @@ def run_segment(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, qr, qdr, qddr, dt
         # estimate (eta_hat) and metric J (5.36): RMS over the joints
         Jsq = 0.0
         for i in range(n):
-            if method == 1:  # in the units of the ISM estimate: torque only for a torque-domain dec.
+            if method == METHOD_ADRC:  # in the units of the ISM estimate: torque only for a torque-domain dec.
                 v[i] = -z3[i] * (m_dec[i] if (sigma == 1 and dec_torque) else 1.0)
             Jsq += v[i] * v[i]
         J = math.sqrt(Jsq / n)
@@ -243,7 +272,7 @@ def run_segment(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, qr, qdr, qddr, dt
                 acc_eta1[i] += v[i] * v[i]
             else:
                 acc_eta2[i] += v[i] * v[i]
-            if method == 0:
+            if method == METHOD_ISM:
                 a = abs(Sig[i])
                 if a > max_Sigma[i]:
                     max_Sigma[i] = a
@@ -273,7 +302,7 @@ def run_segment(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, qr, qdr, qddr, dt
         for i in range(n):
             e = qr[k, i] - q[i]
             ed = qdr[k, i] - qd[i]
-            if method == 0:
+            if method == METHOD_ISM:
                 w = _input_weight(sigma, dec_torque, m_dec[i])
                 mm = m_dec[i] if sigma == 1 else 1.0
                 f_nom = -w * (KD[i] * ed + KP[i] * e + v[i] - u1[i]) / mm
@@ -333,11 +362,9 @@ def run_segment(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, qr, qdr, qddr, dt
 
 
 @njit(cache=True)
-def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qdr, qddr, dt,
-                  dec_K, dec_KP, dec_KD, cen_K, cen_KP, cen_KD, lam, mu, dec_torque, fric_scale,
-                  P_up, P_down, T_dw, sigma0, mode, method, w_dec, w_cen, t_transient, log_every,
-                  bumpless):
-    """The whole reference in one segment (:func:`run_segment`), logs every ``log_every`` steps."""
+def simulate_core(plant, law, q0, qd0, qr, qdr, qddr, dt, sigma0, log_every):
+    """The whole reference in one segment (:func:`run_segment`) from structure ``sigma0``, logs
+    every ``log_every`` steps."""
     n_steps, n = qr.shape
     n_log = (n_steps + log_every - 1) // log_every
     L_t = np.zeros(n_log)
@@ -346,17 +373,9 @@ def simulate_core(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, q0, qd0, qr, qd
     L = np.zeros((12, n_log, n))  # order of LOG_SIGNALS
     sw_t = np.zeros(MAX_SWITCHES)
     sw_to = np.zeros(MAX_SWITCHES, dtype=np.int64)
-    sigma = sigma0
-    if mode == MODE_DEC:
-        sigma = 1
-    elif mode == MODE_CEN:
-        sigma = 2
-    st = new_state(n, q0, qd0, sigma)
+    st = new_state(n, q0, qd0, sigma0)
     acc = new_accumulators(n)
-    run_segment(robot, rp, F_v, F_s, J_m, k_r, k_r_nom, B_bar, qr, qdr, qddr, dt,
-                dec_K, dec_KP, dec_KD, cen_K, cen_KP, cen_KD, lam, mu, dec_torque, fric_scale,
-                P_up, P_down, T_dw, mode, method, w_dec, w_cen, t_transient, bumpless,
-                st, acc, 0, n_steps, log_every, L_t, L_sigma, L_J, L, sw_t, sw_to)
+    run_segment(plant, law, qr, qdr, qddr, dt, st, acc, 0, n_steps, log_every, (L_t, L_sigma, L_J, L, sw_t, sw_to))
     q = st[0]
     n_sw = st[14][F_NSW]
     (acc_e2, acc_tau2, acc_eta1, acc_eta2, acc_ed2, acc_edd2, cnt, max_Sigma, max_Sigma_after) = acc
@@ -417,7 +436,7 @@ def simulate(robot, ctrl, reference: Reference, dt: float, q0, *, k_r=None, k_r_
     """
     if mode not in MODES:
         raise ValueError(f"mode must be one of {sorted(MODES)}, got {mode!r}")
-    if method not in ("ism", "adrc"):
+    if method not in METHODS:
         raise ValueError(f"method must be 'ism' or 'adrc', got {method!r}")
     n_steps, n = reference.q.shape
     if robot.n != n:
@@ -442,15 +461,12 @@ def simulate(robot, ctrl, reference: Reference, dt: float, q0, *, k_r=None, k_r_
     if q0.shape != (n,):
         raise ValueError(f"q0 has shape {q0.shape}, expected ({n},)")
     B_bar = np.diag(robot.B(reference.q[0]))
+    # a fixed structure starts as itself; the switched loop from the configured sigma0
+    sigma0 = {MODE_DEC: 1, MODE_CEN: 2}.get(MODES[mode], int(ctrl.switching.sigma0))
     out = simulate_core(
-        robot.robot, robot.rp, robot.F_v, robot.F_s, robot.J_m, k_r, k_r_nominal, B_bar,
+        plant_args(robot, k_r, k_r_nominal, B_bar), law_args(ctrl, MODES[mode], METHODS[method], t_transient, ctrl.bumpless),
         q0, np.zeros(n), np.ascontiguousarray(reference.q), np.ascontiguousarray(reference.qd),
-        np.ascontiguousarray(reference.qdd), float(dt), *gain_arrays(ctrl),
-        float(ctrl.mu), ctrl.dec_domain == "torque", 1.0 - ctrl.friction_model_error,
-        float(ctrl.switching.P_up), float(ctrl.switching.P_down), float(ctrl.switching.T_dw),
-        int(ctrl.switching.sigma0), MODES[mode], METHOD_ISM if method == "ism" else METHOD_ADRC,
-        float(ctrl.adrc.omega_o_dec), float(ctrl.adrc.omega_o_cen), float(t_transient), int(log_every),
-        bool(ctrl.bumpless))
+        np.ascontiguousarray(reference.qdd), float(dt), sigma0, int(log_every))
     (L_t, L_sigma, L_J, L, e2, tau2, eta1, eta2, cnt, max_S, max_S_after, sw_t, sw_to, final_err) = out
     logs = {name: L[i] for i, name in enumerate(LOG_SIGNALS)}
     rms = lambda acc, c: (np.sqrt(acc / c).tolist() if c > 0 else None)  # noqa: E731

@@ -139,7 +139,8 @@ class SwitchingPhysics(control.Physics):
         self.k_r_nominal = np.array(comau.robot.k_r, float)
         self.bumpless = bool(bumpless)
         self.dec_torque = self.ctrl.dec_domain == "torque"
-        self._gains = core.gain_arrays(self.ctrl)
+        # the structure is set from outside between segments; no transient excluded from max |Sigma|
+        self._law = core.law_args(self.ctrl, core.MODE_EXTERNAL, core.METHOD_ISM, 0.0, self.bumpless)
         self._ref: Reference | None = None
         self._k = 0
         self._trace_every = 0
@@ -179,14 +180,9 @@ class SwitchingPhysics(control.Physics):
             logs = (np.zeros(m), np.zeros(m), np.zeros(m), np.zeros((12, m, n)))
         else:
             every, logs = 1 << 62, self._L1
-        r, c = self._ref, self.ctrl
-        core.run_segment(
-            self.robot.robot, self.robot.rp, self.robot.F_v, self.robot.F_s, self.robot.J_m, self._k_r,
-            self.k_r_nominal, self._B_bar, r.q, r.qd, r.qdd, self.dt, *self._gains, float(c.mu),
-            self.dec_torque, 1.0 - c.friction_model_error, float(c.switching.P_up),
-            float(c.switching.P_down), float(c.switching.T_dw), core.MODE_EXTERNAL, core.METHOD_ISM,
-            float(c.adrc.omega_o_dec), float(c.adrc.omega_o_cen), 0.0, self.bumpless,
-            self._st, acc, k0, k1, every, *logs, *self._sw)
+        r = self._ref
+        core.run_segment(self._plant, self._law, r.q, r.qd, r.qdd, self.dt, self._st, acc, k0, k1, every,
+                         (*logs, *self._sw))
         self._k = k1
         steps = float(k1 - k0)
         self.interval_rms = {name: np.sqrt(acc[i] / steps) for name, i in (("e", 0), ("tau", 1), ("ed", 4), ("edd", 5))}
@@ -204,6 +200,7 @@ class SwitchingPhysics(control.Physics):
         n = self.robot.n
         self._k_r = np.ascontiguousarray(np.broadcast_to(self.k_r_nominal, self._ref.q.shape))
         self._B_bar = np.diag(self.robot.B(self._ref.q[0]))
+        self._plant = core.plant_args(self.robot, self._k_r, self.k_r_nominal, self._B_bar)
         self._st = core.new_state(n, np.asarray(q0, float), np.zeros(n), int(sigma0))
         self._trace_every = int(trace_every)
 
