@@ -940,6 +940,57 @@ stages:
       - ${data_dir}/ch11/eval/${item.scenario}_${item.strategy}/shard${item.shard}.npz:
           cache: false
 
+  ch11_start_probe:
+    matrix:
+      scenario: [A, B, C]
+    cmd: python pipeline/ch11_start_probe.py --scenario ${item.scenario}
+    deps:
+      - pipeline/ch11_start_probe.py
+      - ${data_dir}/ch10/train/case6_from_case2_experience_s${ch11.policy_seed}/weights.npz
+      - ${data_dir}/ch10/train/case7_from_case2_experience_s${ch11.policy_seed}/weights.npz
+      - ${data_dir}/ch11/train/case_c_s${ch11.policy_seed}/weights.npz
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/envs/multi_obstacle.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/envs/weld.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/planning/__init__.py
+      - selfconf/planning/hybrid.py
+      - selfconf/planning/kinematics.py
+      - selfconf/planning/protocol.py
+      - selfconf/planning/sbl.py
+      - selfconf/planning/scenarios.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/runs.py
+      - selfconf/rl/training.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
+    params:
+      - ch9.scene
+      - ch9.env
+      - ch9.reward
+      - ch9.naf
+      - ch10.cases
+      - ch11.policy_seed
+      - ch11.scenarios
+      - ch11.obstacle2
+      - ch11.protocol
+      - ch11.start_probe
+    outs:
+      - ${data_dir}/ch11/start_probe/${item.scenario}.npz:
+          cache: false
+
   ch11_cases:
     cmd: python pipeline/ch11_cases.py
     deps:
@@ -990,6 +1041,7 @@ stages:
       - benchmarks/results/ch11_time.json
       - ${data_dir}/ch11/eval
       - ${data_dir}/ch11/cases
+      - ${data_dir}/ch11/start_probe
       - selfconf/__init__.py
       - selfconf/artifacts.py
       - selfconf/config.py

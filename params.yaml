@@ -223,6 +223,7 @@ ch11:                      # Chapter 11: the hybrid dual-mode planner (Algorithm
             ik_tolerance: 0.005, ik_iterations: 300, ik_damping: 0.05}
   protocol: {grid: [20, 25], n_reps: 30, batch: 100, seed_offset: 20000, random_init: true,   # Sec 11.4: 500 targets x 30 repetitions
              shards: [0, 1, 2, 3, 4]}   # ours: 6 repetitions per ch11_eval run (results independent of the split)
+  start_probe: {target_every: 5}   # ours (D11.4): end-to-end from home vs the random start, 100 targets, repetition 0's scenes
   weld: {n_points: 8, radius: 0.15, tolerance: 0.05, n_steps: 900, n_runs: 10, seed_offset: 30000,
          obstacle2_motion: deterministic}
   apf: {k_att: 60.0, k_vel: 15.0, k_null: 8.0, eta: 0.6, rho0: 0.3, v_att: 0.5, n_runs: 10, seed_offset: 40000}

@@ -920,6 +920,10 @@ class APFCfg(Strict):
     seed_offset: Annotated[int, Field(ge=0)]
 
 
+class StartProbeCfg(Strict):
+    target_every: PosInt
+
+
 class Ch11Cfg(Strict):
     """Chapter 11: Algorithm 3 (switch at m = min_i d_oi < epsilon) and its evaluation."""
 
@@ -930,6 +934,9 @@ class Ch11Cfg(Strict):
     scenarios: dict[str, ScenarioCfg]
     planner: PlannerCfg
     protocol: ProtocolCfg
+    #: Ours (D11.4): the end-to-end policy from the home pose against the protocol's random start,
+    #: on every ``target_every``-th protocol target with repetition 0's scenes.
+    start_probe: StartProbeCfg
     weld: WeldCfg
     apf: APFCfg
     #: Figure 11.1: planning problems with a static obstacle, planned with and without it.

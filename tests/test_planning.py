@@ -244,3 +244,21 @@ def test_protocol_shards_cover_every_repetition_once_and_errors_name_the_member(
         P.ch11.protocol.model_validate({**P.ch11.protocol.model_dump(), "shards": [1, 2]})
     with pytest.raises(ValueError, match="at most one shard per repetition"):
         P.ch11.protocol.model_validate({**P.ch11.protocol.model_dump(), "n_reps": 2, "shards": [0, 1, 2]})
+
+
+def test_start_probe_pairs_both_starts_on_the_protocols_scenes(tmp_path):
+    """The start probe (D11.4): every target_every-th grid target, repetition 0's scenes, the
+    random start exactly the protocol's own episodes, the home start the same scenes from home."""
+    from selfconf.report.summary_ch11 import start_metrics
+
+    p = _protocol_params(tmp_path, 1, [0])
+    p = p.model_copy(update={"ch11": p.ch11.model_copy(update={"start_probe": with_(p.ch11.start_probe, target_every=1)})})
+    res = protocol.start_probe(p, "A", progress=False)
+    protocol.evaluate(p, "A", "e2e", 0, progress=False)
+    ref = protocol.load_results(p, "A", "e2e")
+    assert list(res["targets"]) == [0, 1]
+    for k in protocol.RESULT_KEYS:  # the random start is the protocol's repetition 0, same batches
+        np.testing.assert_array_equal(res[f"random_{k}"], ref[k][0], err_msg=k)
+    assert not np.array_equal(res["home_i_t"], res["random_i_t"])
+    m = start_metrics(res)
+    assert m["targets"] == 2 and m["diff"]["i_t"]["mean"] == pytest.approx(np.mean(res["home_i_t"] - res["random_i_t"]))

@@ -275,8 +275,8 @@
 - id: D11.4
   topic: Evaluation protocol (Sec 11.4)
   thesis: "500 target positions spanning the workspace, random initial robot configuration and obstacle position, repeated 30 times; policies: experience transfer of Cases 6 and 7 for A and B."
-  choice: "The targets are the centres of a 20 x 25 grid over the production line's surface (where Chapter 9's targets are drawn); the initial configuration is uniform over the joint ranges (Chapter 9's 'random initial configuration'); episodes of 360 steps; the same scene seeds for both strategies. A and B deploy the seed-0 runs case{6,7}_from_case2_experience of Chapter 10, trained from the home pose, so random initial poses are outside their training distribution."
-  params: [ch11.protocol, ch11.scenarios, ch11.policy_seed]
+  choice: "The targets are the centres of a 20 x 25 grid over the production line's surface (where Chapter 9's targets are drawn); the initial configuration is uniform over the joint ranges (Chapter 9's 'random initial configuration'); episodes of 360 steps; the same scene seeds for both strategies. A and B deploy the seed-0 runs case{6,7}_from_case2_experience of Chapter 10, trained from the home pose, so random initial poses are outside their training distribution; ch11_start_probe runs the end-to-end policies from home and from the random start on the same scenes (the table under Chapter 11)."
+  params: [ch11.protocol, ch11.scenarios, ch11.policy_seed, ch11.start_probe]
 - id: D11.5
   topic: Case C's second obstacle and policy
   thesis: "Two obstacles of different shape moving planarly at different heights; the policy trained ex novo on a state with both obstacles."

@@ -221,6 +221,41 @@ def evaluate(p: Params, scenario: str, strategy: str, shard: int, *, progress: b
     return {k: float(np.mean(v)) for k, v in res.items()}
 
 
+#: The two starts :func:`start_probe` compares: name -> ``random_init``.
+STARTS = {"random": True, "home": False}
+
+
+def start_probe(p: Params, scenario: str, *, progress: bool = True) -> dict[str, np.ndarray]:
+    """The end-to-end policy of ``scenario`` from the protocol's random initial configuration and
+    from the home pose (the pose its training started from), on the same scenes (ours, D11.4):
+    every ``ch11.start_probe.target_every``-th target of :func:`targets`, repetition 0's scene
+    seeds, in batches of ``protocol.batch``. Returns ``<start>_<key>`` (n,) for :data:`STARTS` and
+    RESULT_KEYS, and ``targets``, the indices of the targets."""
+    cfg = p.ch11.protocol
+    pts = targets(p)
+    idx = np.arange(0, len(pts), p.ch11.start_probe.target_every)
+    predict = S.load_policy(p, scenario)
+    out = {"targets": idx}
+    bar = tqdm(total=len(STARTS) * len(idx), desc=f"{scenario} start probe", disable=not progress, leave=False)
+    for name, random_init in STARTS.items():
+        rows = {k: [] for k in RESULT_KEYS}
+        for lo in range(0, len(idx), cfg.batch):
+            sel = idx[lo:lo + cfg.batch]
+            seeds = [episode_seed(cfg.seed_offset, 0, int(k)) for k in sel]
+            r = run_episodes(p, scenario, "e2e", predict, seeds, pts[sel], random_init=random_init)
+            for k in RESULT_KEYS:
+                rows[k].append(r[k])
+            bar.update(len(sel))
+        out.update({f"{name}_{k}": np.concatenate(v) for k, v in rows.items()})
+    bar.close()
+    return out
+
+
+def start_probe_path(p: Params, scenario: str) -> Path:
+    """``ch11_start_probe``'s output for ``scenario``."""
+    return Path(p.data_dir) / "ch11" / "start_probe" / f"{scenario}.npz"
+
+
 def load_results(p: Params, scenario: str, strategy: str) -> dict[str, np.ndarray]:
     """Every shard of :func:`eval_dir` stacked in repetition order: RESULT_KEYS as arrays (n_reps,
     n_targets) and the targets, what one unsharded run of the whole protocol gives."""

@@ -4,7 +4,8 @@ Per scenario and strategy (``<data_dir>/ch11/eval/<scenario>_<strategy>/shard<k>
 into arrays (n_reps, n_targets)): the means of i_f (11.1), i_t (11.2), the end-effector spread over the last
 2 s (jitter), the share of steps under DRL, switches and plans per episode. Hybrid against
 end-to-end: the paired difference per target (both strategies meet the same scenes), with a 95%
-bootstrap interval over the targets. Welding and APF from ``<data_dir>/ch11/cases/``.
+bootstrap interval over the targets. Welding and APF from ``<data_dir>/ch11/cases/``; the
+end-to-end policy from home against the random start from ``<data_dir>/ch11/start_probe/``.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from selfconf.config import Params
-from selfconf.planning.protocol import RESULT_KEYS, STRATEGIES, load_results
+from selfconf.planning.protocol import RESULT_KEYS, STARTS, STRATEGIES, load_results, start_probe_path
 from selfconf.report.stats import stratified_bootstrap_ci
 
 #: Indices compared between the strategies (paired per target).
@@ -58,6 +59,23 @@ def apf_metrics(a: dict[str, np.ndarray]) -> dict:
     return out
 
 
+def start_metrics(r: dict[str, np.ndarray]) -> dict:
+    """Means of i_f and i_t per start and the paired home - random difference per target (D11.4)."""
+    out = {"targets": int(len(r["targets"]))}
+    for s in STARTS:
+        out[s] = {k: float(np.mean(r[f"{s}_{k}"])) for k in ("i_f", "i_t")}
+    out["diff"] = {k: _interval(r[f"home_{k}"] - r[f"random_{k}"]) for k in ("i_f", "i_t")}
+    return out
+
+
+def load_start_probe(p: Params, scenario: str) -> dict[str, np.ndarray]:
+    path = start_probe_path(p, scenario)
+    if not path.exists():
+        raise FileNotFoundError(f"{path} not found (made by ch11_start_probe@{scenario})")
+    with np.load(path) as z:
+        return {k: z[k] for k in z.files}
+
+
 def load_cases(p: Params) -> dict[str, dict[str, np.ndarray]]:
     root = Path(p.data_dir) / "ch11" / "cases"
     out = {}
@@ -80,6 +98,7 @@ def summary(p: Params) -> tuple[dict, dict, dict]:
                      "steps": p.ch9.env.n_steps, "epsilon": c.epsilon, "hold_steps": c.hold_steps,
                      "random_init": c.protocol.random_init},
         "scenarios": {sc: {"policy": c.scenarios[sc].policy, **scenario_metrics(r)} for sc, r in runs.items()},
+        "start_probe": {sc: start_metrics(load_start_probe(p, sc)) for sc in c.scenarios},
         "weld": weld_metrics(cases["weld"]),
         "apf": apf_metrics(cases["apf"]),
     }

@@ -143,4 +143,18 @@ def ch11_table(ch11: dict, claims: dict) -> list[str]:
     return table(["case", "strategy", "i_f (%)", "i_t (m)", "spread, last 2 s (mm)", "DRL steps", "plans"], rows) + [
         "", f"{p['targets']} targets x {p['n_reps']} repetitions of {p['steps']} steps per case and strategy; "
             f"epsilon {p['epsilon']} m, hold-off {p['hold_steps']} steps; random initial configuration: "
-            f"{p['random_init']}."]
+            f"{p['random_init']}.", "", *start_table(ch11.get("start_probe", {}))]
+
+
+def start_table(probe: dict) -> list[str]:
+    """The end-to-end policy from the home pose against the protocol's random start (D11.4)."""
+    if not probe:
+        return []
+    rows = [[name, f"{r['random']['i_f']:.2f}", f"{r['home']['i_f']:.2f}", _ci(r["diff"]["i_f"], "pp", 2),
+             fmt(r["random"]["i_t"]), fmt(r["home"]["i_t"]), _ci(r["diff"]["i_t"], "m")] for name, r in probe.items()]
+    n = next(iter(probe.values()))["targets"]
+    return ["The deployed policies were trained from the home pose; the protocol starts from random "
+            f"configurations (D11.4). The end-to-end policy from either start, on {n} of the targets "
+            "(repetition 0's scenes; home - random paired per target, 95% interval):", "",
+            *table(["case", "i_f random start (%)", "i_f from home (%)", "home - random", "i_t random start (m)",
+                    "i_t from home (m)", "home - random"], rows)]
