@@ -99,11 +99,16 @@ def _times() -> dict[str, float]:
     return out
 
 
+#: Members finish in parallel threads: one read-modify-write of LOCAL_TIMES at a time.
+_TIMES_LOCK = threading.Lock()
+
+
 def _record_time(address: str, seconds: float) -> None:
-    LOG_DIR.mkdir(parents=True, exist_ok=True)
-    data = json.loads(LOCAL_TIMES.read_text()) if LOCAL_TIMES.is_file() else {}
-    data[address] = round(seconds, 1)
-    LOCAL_TIMES.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+    with _TIMES_LOCK:
+        LOG_DIR.mkdir(parents=True, exist_ok=True)
+        data = json.loads(LOCAL_TIMES.read_text()) if LOCAL_TIMES.is_file() else {}
+        data[address] = round(seconds, 1)
+        LOCAL_TIMES.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
 
 
 def select(targets: list[str], stages: dict, graph) -> set[str]:
