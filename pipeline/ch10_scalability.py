@@ -13,7 +13,8 @@ import argparse
 
 from selfconf.config import load_params
 from selfconf.errors import run_main
-from selfconf.rl.transfer import source_of, train_transfer
+from selfconf.rl import runs
+from selfconf.rl.transfer import run_spec, source_of
 
 
 def main(argv=None):
@@ -27,7 +28,7 @@ def main(argv=None):
     source = source_of(p, args.case)
     if args.mode != "ex_novo" and args.mode not in p.ch10.table_10_2_modes:
         raise SystemExit(f"--mode {args.mode!r} is not ex_novo or one of ch10.table_10_2_modes {list(p.ch10.table_10_2_modes)}")
-    train_transfer(p, args.case, source, args.mode, args.seed)
+    runs.train(run_spec(p, args.case, source, args.mode, args.seed))
 
 
 if __name__ == "__main__":

@@ -13,7 +13,8 @@ from __future__ import annotations
 from _run_args import parse_run
 
 from selfconf.errors import run_main
-from selfconf.rl.transfer import train_transfer
+from selfconf.rl import runs
+from selfconf.rl.transfer import run_spec
 
 
 def main(argv=None):
@@ -21,7 +22,7 @@ def main(argv=None):
     t = p.ch10.table_10_1
     if mode not in t.modes:
         raise SystemExit(f"--mode {mode!r} is not one of ch10.table_10_1.modes {list(t.modes)}")
-    train_transfer(p, t.target, t.source, mode, seed)
+    runs.train(run_spec(p, t.target, t.source, mode, seed))
 
 
 if __name__ == "__main__":

@@ -175,6 +175,23 @@ def shard_path(out_dir, shard: int) -> Path:
     return Path(out_dir) / f"shard{shard}.npz"
 
 
+def _repetition(p: Params, scenario: str, strategy: str, predict, rep: int, target_idx: np.ndarray,
+                random_init: bool, bar) -> dict[str, np.ndarray]:
+    """Repetition ``rep``'s episodes at the targets ``target_idx`` of :func:`targets`, in batches of
+    ``protocol.batch``: RESULT_KEYS as (n,) arrays."""
+    cfg = p.ch11.protocol
+    pts = targets(p)
+    rows = {k: [] for k in RESULT_KEYS}
+    for lo in range(0, len(target_idx), cfg.batch):
+        sel = target_idx[lo:lo + cfg.batch]
+        seeds = [episode_seed(cfg.seed_offset, rep, int(k)) for k in sel]
+        r = run_episodes(p, scenario, strategy, predict, seeds, pts[sel], random_init=random_init)
+        for k in RESULT_KEYS:
+            rows[k].append(r[k])
+        bar.update(len(sel))
+    return {k: np.concatenate(v) for k, v in rows.items()}
+
+
 def evaluate(p: Params, scenario: str, strategy: str, shard: int, *, progress: bool = True) -> dict:
     """One shard of the protocol of a scenario and strategy: the repetitions of
     :func:`shard_reps` x the target grid, in batches of ``protocol.batch`` episodes; each finished
@@ -201,16 +218,7 @@ def evaluate(p: Params, scenario: str, strategy: str, shard: int, *, progress: b
                 reps.append({k: z[k] for k in RESULT_KEYS})
             bar.update(n)
             continue
-        rows = {k: [] for k in RESULT_KEYS}
-        for lo in range(0, n, cfg.batch):
-            idx = range(lo, min(n, lo + cfg.batch))
-            seeds = [episode_seed(cfg.seed_offset, rep, k) for k in idx]
-            r = run_episodes(p, scenario, strategy, predict, seeds, pts[lo:lo + len(seeds)],
-                             random_init=cfg.random_init)
-            for k in RESULT_KEYS:
-                rows[k].append(r[k])
-            bar.update(len(seeds))
-        rep_res = {k: np.concatenate(v) for k, v in rows.items()}
+        rep_res = _repetition(p, scenario, strategy, predict, rep, np.arange(n), cfg.random_init, bar)
         save_npz(path, **rep_res)
         reps.append(rep_res)
     bar.close()
@@ -231,22 +239,13 @@ def start_probe(p: Params, scenario: str, *, progress: bool = True) -> dict[str,
     every ``ch11.start_probe.target_every``-th target of :func:`targets`, repetition 0's scene
     seeds, in batches of ``protocol.batch``. Returns ``<start>_<key>`` (n,) for :data:`STARTS` and
     RESULT_KEYS, and ``targets``, the indices of the targets."""
-    cfg = p.ch11.protocol
-    pts = targets(p)
-    idx = np.arange(0, len(pts), p.ch11.start_probe.target_every)
+    idx = np.arange(0, len(targets(p)), p.ch11.start_probe.target_every)
     predict = S.load_policy(p, scenario)
     out = {"targets": idx}
     bar = tqdm(total=len(STARTS) * len(idx), desc=f"{scenario} start probe", disable=not progress, leave=False)
     for name, random_init in STARTS.items():
-        rows = {k: [] for k in RESULT_KEYS}
-        for lo in range(0, len(idx), cfg.batch):
-            sel = idx[lo:lo + cfg.batch]
-            seeds = [episode_seed(cfg.seed_offset, 0, int(k)) for k in sel]
-            r = run_episodes(p, scenario, "e2e", predict, seeds, pts[sel], random_init=random_init)
-            for k in RESULT_KEYS:
-                rows[k].append(r[k])
-            bar.update(len(sel))
-        out.update({f"{name}_{k}": np.concatenate(v) for k, v in rows.items()})
+        res = _repetition(p, scenario, "e2e", predict, 0, idx, random_init, bar)
+        out.update({f"{name}_{k}": v for k, v in res.items()})
     bar.close()
     return out
 

@@ -102,7 +102,7 @@ def run_virtual(p: Params, predict: Callable[[np.ndarray], np.ndarray], emit: Ca
     env = vt6.make_env(p, seed, weld=True, n_steps=w.n_steps)
     obs, _ = env.reset(seed=seed)
     physics = env.dm_env.physics
-    model = KinematicModel(epson_vt6.build_mjcf(epson_vt6.scaled_scene(p.ch9.scene, p.ch13.scene), p.ch9.env),
+    model = KinematicModel(epson_vt6.build_mjcf(vt6.scene(p), p.ch9.env),
                            joint_limits=epson_vt6.joint_limits())
     v_max = epson_vt6.velocity_limits()
     ctrl = HybridController(model, p.ch11.planner, v_max, action_bound(v_max, p.ch9.env.action_bound, "ch9.env.action_bound"), dt,

@@ -71,7 +71,7 @@ def distances(p: Params, s: dict, side: str) -> dict[str, np.ndarray]:
     from selfconf.planning.kinematics import KinematicModel
     from selfconf.robots import epson_vt6
 
-    model = KinematicModel(epson_vt6.build_mjcf(epson_vt6.scaled_scene(p.ch9.scene, p.ch13.scene), p.ch9.env), [epson_vt6.OBSTACLE_GEOM],
+    model = KinematicModel(epson_vt6.build_mjcf(vt6.scene(p), p.ch9.env), [epson_vt6.OBSTACLE_GEOM],
                            joint_limits=epson_vt6.joint_limits())
     t = s[f"t_{side}"]
     target, obstacle = _at(t, s["t_v"], s["target"]), _at(t, s["t_v"], s["obstacle"])

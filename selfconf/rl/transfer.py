@@ -195,11 +195,3 @@ def run_spec(p, target: str, source: str | None, mode: str, seed: int):
                    meta={"case": target, "seed": seed, "source": source, "mode": mode},
                    desc=f"{target} {'ex novo' if source is None else f'from {source} ({mode})'} seed {seed}")
 
-
-def train_transfer(p, target: str, source: str | None, mode: str, seed: int, *, progress: bool = True,
-                   stop_after: int | None = None, with_timings: bool = True) -> list[dict]:
-    """Train :func:`run_spec` (``target``, ``source``, ``mode``, ``seed``); returns the episode rows."""
-    from selfconf.rl import runs
-
-    return runs.train(run_spec(p, target, source, mode, seed), progress=progress, stop_after=stop_after,
-                      timings=with_timings)
