@@ -32,7 +32,7 @@ stages:
     cmd: python pipeline/ch5_smc.py
     deps:
       - pipeline/ch5_smc.py
-      - selfconf/control/smc_example.py
+      - selfconf/chapters/ch05/smc_example.py
       - selfconf/config.py
       - selfconf/io.py
       - selfconf/report/plotting.py
@@ -41,6 +41,8 @@ stages:
       - selfconf/control/__init__.py
       - selfconf/errors.py
       - selfconf/report/__init__.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch05/__init__.py
     params:
       - ch5.smc
     metrics:
@@ -58,12 +60,15 @@ stages:
       - selfconf/robots
       - selfconf/config.py
       - selfconf/io.py
-      - selfconf/report/figures_ch5.py
+      - selfconf/chapters/ch05/figures.py
       - selfconf/report/plotting.py
       - selfconf/__init__.py
       - selfconf/artifacts.py
       - selfconf/errors.py
       - selfconf/report/__init__.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch05/__init__.py
+      - selfconf/chapters/ch05/experiments.py
     params:
       - ch5.vga
     outs:
@@ -86,12 +91,15 @@ stages:
       - selfconf/robots
       - selfconf/config.py
       - selfconf/io.py
-      - selfconf/report/figures_ch5.py
+      - selfconf/chapters/ch05/figures.py
       - selfconf/report/plotting.py
       - selfconf/__init__.py
       - selfconf/artifacts.py
       - selfconf/errors.py
       - selfconf/report/__init__.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch05/__init__.py
+      - selfconf/chapters/ch05/experiments.py
     params:
       - ch5.comau.robot
       - ch5.comau.control
@@ -127,12 +135,15 @@ stages:
       - selfconf/robots
       - selfconf/config.py
       - selfconf/io.py
-      - selfconf/report/figures_ch5.py
+      - selfconf/chapters/ch05/figures.py
       - selfconf/report/plotting.py
       - selfconf/__init__.py
       - selfconf/artifacts.py
       - selfconf/errors.py
       - selfconf/report/__init__.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch05/__init__.py
+      - selfconf/chapters/ch05/experiments.py
     params:
       - ch5.comau.robot
       - ch5.comau.control
@@ -158,6 +169,9 @@ stages:
       - selfconf/__init__.py
       - selfconf/artifacts.py
       - selfconf/errors.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch05/__init__.py
+      - selfconf/chapters/ch05/experiments.py
     params:
       - ch5.comau.robot
       - ch5.comau.control
@@ -179,6 +193,9 @@ stages:
       - selfconf/__init__.py
       - selfconf/artifacts.py
       - selfconf/errors.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch05/__init__.py
+      - selfconf/chapters/ch05/experiments.py
     params:
       - ch5.comau
     metrics:
@@ -198,7 +215,7 @@ stages:
       - selfconf/rl/policies.py
       - selfconf/rl/noise.py
       - selfconf/rl/training.py
-      - selfconf/rl/switching.py
+      - selfconf/chapters/ch06/specs.py
       - selfconf/envs/ism_switching.py
       - selfconf/envs/gym_adapter.py
       - selfconf/control/switched.py
@@ -220,6 +237,8 @@ stages:
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch06/__init__.py
     params:
       - ch5.comau.robot
       - ch5.comau.control
@@ -247,7 +266,7 @@ stages:
       - selfconf/rl/policies.py
       - selfconf/rl/noise.py
       - selfconf/rl/training.py
-      - selfconf/rl/switching.py
+      - selfconf/chapters/ch06/specs.py
       - selfconf/envs/ism_switching.py
       - selfconf/envs/gym_adapter.py
       - selfconf/control/switched.py
@@ -269,6 +288,8 @@ stages:
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch06/__init__.py
     params:
       - ch5.comau.robot
       - ch5.comau.control
@@ -291,15 +312,15 @@ stages:
       - pipeline/ch6_summary.py
       - ${data_dir}/ch6/train
       - ${data_dir}/ch6/eval
-      - selfconf/report/summary_ch6.py
-      - selfconf/report/figures_ch6.py
+      - selfconf/chapters/ch06/summary.py
+      - selfconf/chapters/ch06/figures.py
       - selfconf/report/stats.py
       - selfconf/report/plotting.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
       - selfconf/rl/noise.py
       - selfconf/rl/training.py
-      - selfconf/rl/switching.py
+      - selfconf/chapters/ch06/specs.py
       - selfconf/envs/ism_switching.py
       - selfconf/envs/gym_adapter.py
       - selfconf/control/switched.py
@@ -322,6 +343,8 @@ stages:
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch06/__init__.py
     params:
       - ch5.comau
       - ch6
@@ -345,7 +368,7 @@ stages:
     deps:
       - pipeline/ch9_reward_surfaces.py
       - selfconf/envs/reward.py
-      - selfconf/report/figures_ch9.py
+      - selfconf/chapters/ch09/figures.py
       - selfconf/report/plotting.py
       - selfconf/config.py
       - selfconf/__init__.py
@@ -354,6 +377,8 @@ stages:
       - selfconf/errors.py
       - selfconf/io.py
       - selfconf/report/__init__.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch09/__init__.py
     params:
       - ch9.reward
       - ch9.scene.obstacle_radius
@@ -375,7 +400,7 @@ stages:
     deps:
       - pipeline/ch9_train.py
       - pipeline/_run_args.py
-      - selfconf/rl/population.py
+      - selfconf/chapters/ch09/population.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
       - selfconf/rl/noise.py
@@ -394,8 +419,10 @@ stages:
       - selfconf/errors.py
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
-      - selfconf/rl/avoidance.py
+      - selfconf/chapters/ch09/specs.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch09/__init__.py
     params:
       - ch9.seeds
       - ch9.episodes
@@ -420,7 +447,7 @@ stages:
       - pipeline/ch9_eval.py
       - pipeline/_run_args.py
       - ${data_dir}/ch9/train/${item.case}_s${item.seed}
-      - selfconf/rl/evaluation.py
+      - selfconf/chapters/ch09/evaluation.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
       - selfconf/rl/training.py
@@ -439,8 +466,10 @@ stages:
       - selfconf/rl/__init__.py
       - selfconf/rl/noise.py
       - selfconf/robots/__init__.py
-      - selfconf/rl/avoidance.py
+      - selfconf/chapters/ch09/specs.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch09/__init__.py
     params:
       - ch9.episodes
       - ch9.reward
@@ -462,8 +491,8 @@ stages:
       - pipeline/ch9_summary.py
       - ${data_dir}/ch9/train
       - ${data_dir}/ch9/eval
-      - selfconf/report/summary_ch9.py
-      - selfconf/report/figures_ch9.py
+      - selfconf/chapters/ch09/summary.py
+      - selfconf/chapters/ch09/figures.py
       - selfconf/report/stats.py
       - selfconf/report/plotting.py
       - selfconf/config.py
@@ -485,6 +514,8 @@ stages:
       - selfconf/rl/training.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch09/__init__.py
     params:
       - ch9
     metrics:
@@ -515,12 +546,12 @@ stages:
     cmd: python pipeline/ch9_ablation.py --variant ${item.variant}
     deps:
       - pipeline/ch9_ablation.py
-      - selfconf/rl/ablation.py
+      - selfconf/chapters/ch09/ablation.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
       - selfconf/rl/noise.py
       - selfconf/rl/training.py
-      - selfconf/rl/evaluation.py
+      - selfconf/chapters/ch09/evaluation.py
       - selfconf/envs/actions.py
       - selfconf/envs/reward.py
       - selfconf/envs/seeding.py
@@ -535,8 +566,10 @@ stages:
       - selfconf/errors.py
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
-      - selfconf/rl/avoidance.py
+      - selfconf/chapters/ch09/specs.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch09/__init__.py
     params:
       - ch9.episodes
       - ch9.reward
@@ -560,10 +593,10 @@ stages:
     deps:
       - pipeline/ch9_ablation_summary.py
       - ${data_dir}/ch9_ablation
-      - selfconf/report/ablation_ch9.py
+      - selfconf/chapters/ch09/ablation_report.py
       - selfconf/report/stats.py
       - selfconf/report/plotting.py
-      - selfconf/rl/ablation.py
+      - selfconf/chapters/ch09/ablation.py
       - selfconf/config.py
       - selfconf/io.py
       - selfconf/__init__.py
@@ -578,17 +611,17 @@ stages:
       - selfconf/report/__init__.py
       - selfconf/report/claims.py
       - selfconf/report/freshness.py
-      - selfconf/report/thesis_tables.py
-      - selfconf/report/verdicts_ch10.py
-      - selfconf/report/verdicts_ch11.py
-      - selfconf/report/verdicts_ch12.py
-      - selfconf/report/verdicts_ch13.py
-      - selfconf/report/verdicts_ch2.py
-      - selfconf/report/verdicts_ch5.py
-      - selfconf/report/verdicts_ch6.py
-      - selfconf/report/verdicts_ch9.py
+      - selfconf/thesis_tables.py
+      - selfconf/chapters/ch10/verdicts.py
+      - selfconf/chapters/ch11/verdicts.py
+      - selfconf/chapters/ch12/verdicts.py
+      - selfconf/chapters/ch13/verdicts.py
+      - selfconf/chapters/ch02/verdicts.py
+      - selfconf/chapters/ch05/verdicts.py
+      - selfconf/chapters/ch06/verdicts.py
+      - selfconf/chapters/ch09/verdicts.py
       - selfconf/rl/__init__.py
-      - selfconf/rl/evaluation.py
+      - selfconf/chapters/ch09/evaluation.py
       - selfconf/rl/naf.py
       - selfconf/rl/noise.py
       - selfconf/rl/policies.py
@@ -596,8 +629,10 @@ stages:
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
       - selfconf/report/markdown.py
-      - selfconf/rl/avoidance.py
+      - selfconf/chapters/ch09/specs.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch09/__init__.py
     params:
       - ch9_ablation
       - ch9.episodes
@@ -621,7 +656,7 @@ stages:
       - selfconf/envs/collision_avoidance.py
       - selfconf/envs/gym_adapter.py
       - selfconf/robots/comau_smart3.py
-      - selfconf/report/figures_ch9.py
+      - selfconf/chapters/ch09/figures.py
       - selfconf/__init__.py
       - selfconf/artifacts.py
       - selfconf/config.py
@@ -637,8 +672,10 @@ stages:
       - selfconf/rl/noise.py
       - selfconf/rl/policies.py
       - selfconf/robots/__init__.py
-      - selfconf/rl/avoidance.py
+      - selfconf/chapters/ch09/specs.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch09/__init__.py
     params:
       - ch9.eval.seed_offset
     outs:
@@ -656,7 +693,7 @@ stages:
       - pipeline/_run_args.py
       - ${data_dir}/ch9/train/${ch10.table_10_1.source}_s${item.seed}
       - ${data_dir}/ch9/models/${ch10.table_10_1.source}_s${item.seed}
-      - selfconf/rl/transfer.py
+      - selfconf/chapters/ch10/transfer.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
       - selfconf/rl/noise.py
@@ -675,8 +712,11 @@ stages:
       - selfconf/io.py
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
-      - selfconf/rl/avoidance.py
+      - selfconf/chapters/ch09/specs.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch09/__init__.py
+      - selfconf/chapters/ch10/__init__.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -703,7 +743,7 @@ stages:
     cmd: python pipeline/ch10_scalability.py --case ${item.run.case} --mode ex_novo --seed ${item.seed}
     deps:
       - pipeline/ch10_scalability.py
-      - selfconf/rl/transfer.py
+      - selfconf/chapters/ch10/transfer.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
       - selfconf/rl/noise.py
@@ -722,8 +762,11 @@ stages:
       - selfconf/io.py
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
-      - selfconf/rl/avoidance.py
+      - selfconf/chapters/ch09/specs.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch09/__init__.py
+      - selfconf/chapters/ch10/__init__.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -749,7 +792,7 @@ stages:
       - pipeline/ch10_scalability.py
       - ${data_dir}/ch9/train/${item.run.source}_s${item.seed}
       - ${data_dir}/ch9/models/${item.run.source}_s${item.seed}
-      - selfconf/rl/transfer.py
+      - selfconf/chapters/ch10/transfer.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
       - selfconf/rl/noise.py
@@ -768,8 +811,11 @@ stages:
       - selfconf/io.py
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
-      - selfconf/rl/avoidance.py
+      - selfconf/chapters/ch09/specs.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch09/__init__.py
+      - selfconf/chapters/ch10/__init__.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -793,8 +839,8 @@ stages:
       - pipeline/ch10_summary.py
       - ${data_dir}/ch10/train
       - ${data_dir}/ch9/train
-      - selfconf/report/summary_ch10.py
-      - selfconf/report/figures_ch10.py
+      - selfconf/chapters/ch10/summary.py
+      - selfconf/chapters/ch10/figures.py
       - selfconf/report/stats.py
       - selfconf/report/plotting.py
       - selfconf/config.py
@@ -814,11 +860,14 @@ stages:
       - selfconf/rl/noise.py
       - selfconf/rl/policies.py
       - selfconf/rl/training.py
-      - selfconf/rl/transfer.py
+      - selfconf/chapters/ch10/transfer.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
-      - selfconf/rl/avoidance.py
+      - selfconf/chapters/ch09/specs.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch09/__init__.py
+      - selfconf/chapters/ch10/__init__.py
     params:
       - ch9.seeds
       - ch10
@@ -844,7 +893,7 @@ stages:
     cmd: python pipeline/ch11_train.py --seed ${ch11.policy_seed}
     deps:
       - pipeline/ch11_train.py
-      - selfconf/planning/scenarios.py
+      - selfconf/chapters/ch11/scenarios.py
       - selfconf/envs/multi_obstacle.py
       - selfconf/envs/weld.py
       - selfconf/rl/naf.py
@@ -865,9 +914,11 @@ stages:
       - selfconf/io.py
       - selfconf/planning/__init__.py
       - selfconf/rl/__init__.py
-      - selfconf/rl/evaluation.py
+      - selfconf/chapters/ch09/evaluation.py
       - selfconf/robots/__init__.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch11/__init__.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -892,11 +943,11 @@ stages:
     cmd: python pipeline/ch11_eval.py --scenario ${item.scenario} --strategy ${item.strategy} --shard ${item.shard}
     deps:
       - pipeline/ch11_eval.py
-      - selfconf/planning/protocol.py
+      - selfconf/chapters/ch11/protocol.py
       - selfconf/planning/hybrid.py
       - selfconf/planning/sbl.py
       - selfconf/planning/kinematics.py
-      - selfconf/planning/scenarios.py
+      - selfconf/chapters/ch11/scenarios.py
       - selfconf/envs/multi_obstacle.py
       - selfconf/envs/weld.py
       - selfconf/envs/collision_avoidance.py
@@ -919,10 +970,12 @@ stages:
       - selfconf/io.py
       - selfconf/planning/__init__.py
       - selfconf/rl/__init__.py
-      - selfconf/rl/evaluation.py
+      - selfconf/chapters/ch09/evaluation.py
       - selfconf/rl/noise.py
       - selfconf/robots/__init__.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch11/__init__.py
     params:
       - ch9.scene
       - ch9.env
@@ -965,9 +1018,9 @@ stages:
       - selfconf/planning/__init__.py
       - selfconf/planning/hybrid.py
       - selfconf/planning/kinematics.py
-      - selfconf/planning/protocol.py
+      - selfconf/chapters/ch11/protocol.py
       - selfconf/planning/sbl.py
-      - selfconf/planning/scenarios.py
+      - selfconf/chapters/ch11/scenarios.py
       - selfconf/rl/__init__.py
       - selfconf/rl/naf.py
       - selfconf/rl/noise.py
@@ -976,6 +1029,8 @@ stages:
       - selfconf/rl/training.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch11/__init__.py
     params:
       - ch9.scene
       - ch9.env
@@ -1015,10 +1070,15 @@ stages:
       - selfconf/errors.py
       - selfconf/io.py
       - selfconf/rl/__init__.py
-      - selfconf/rl/evaluation.py
+      - selfconf/chapters/ch09/evaluation.py
       - selfconf/rl/noise.py
       - selfconf/robots/__init__.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch11/__init__.py
+      - selfconf/chapters/ch11/cases.py
+      - selfconf/chapters/ch11/protocol.py
+      - selfconf/chapters/ch11/scenarios.py
     params:
       - ch9.scene
       - ch9.env
@@ -1034,8 +1094,8 @@ stages:
     cmd: python pipeline/ch11_summary.py
     deps:
       - pipeline/ch11_summary.py
-      - selfconf/report/summary_ch11.py
-      - selfconf/report/figures_ch11.py
+      - selfconf/chapters/ch11/summary.py
+      - selfconf/chapters/ch11/figures.py
       - selfconf/report/plotting.py
       - selfconf/report/stats.py
       - benchmarks/results/ch11_time.json
@@ -1058,12 +1118,12 @@ stages:
       - selfconf/planning/__init__.py
       - selfconf/planning/hybrid.py
       - selfconf/planning/kinematics.py
-      - selfconf/planning/protocol.py
+      - selfconf/chapters/ch11/protocol.py
       - selfconf/planning/sbl.py
-      - selfconf/planning/scenarios.py
+      - selfconf/chapters/ch11/scenarios.py
       - selfconf/report/__init__.py
       - selfconf/rl/__init__.py
-      - selfconf/rl/evaluation.py
+      - selfconf/chapters/ch09/evaluation.py
       - selfconf/rl/naf.py
       - selfconf/rl/noise.py
       - selfconf/rl/policies.py
@@ -1071,6 +1131,8 @@ stages:
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch11/__init__.py
     params:
       - ch9.scene
       - ch9.env.control_dt
@@ -1101,8 +1163,8 @@ stages:
     deps:
       - pipeline/ch12_operator.py
       - pipeline/_ch12.py
-      - selfconf/teleop/operator.py
-      - selfconf/teleop/bags.py
+      - selfconf/chapters/ch12/operator.py
+      - selfconf/chapters/ch12/bags.py
       - selfconf/__init__.py
       - selfconf/artifacts.py
       - selfconf/config.py
@@ -1123,11 +1185,11 @@ stages:
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
       - selfconf/robots/ur5.py
-      - selfconf/teleop/__init__.py
-      - selfconf/teleop/rewards.py
-      - selfconf/teleop/training.py
+      - selfconf/chapters/ch12/specs.py
       - selfconf/rl/runs.py
       - selfconf/bagio.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch12/__init__.py
     params:
       - ch12.operator
       - ch12.scene
@@ -1148,10 +1210,9 @@ stages:
       - pipeline/ch12_train.py
       - pipeline/_ch12.py
       - ${data_dir}/ch12/operator/train
-      - selfconf/teleop/training.py
-      - selfconf/teleop/operator.py
-      - selfconf/teleop/bags.py
-      - selfconf/teleop/rewards.py
+      - selfconf/chapters/ch12/specs.py
+      - selfconf/chapters/ch12/operator.py
+      - selfconf/chapters/ch12/bags.py
       - selfconf/envs/teleoperation.py
       - selfconf/robots/ur5.py
       - selfconf/rl/naf.py
@@ -1172,9 +1233,10 @@ stages:
       - selfconf/io.py
       - selfconf/rl/__init__.py
       - selfconf/robots/__init__.py
-      - selfconf/teleop/__init__.py
       - selfconf/rl/runs.py
       - selfconf/bagio.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch12/__init__.py
     params:
       - ch12.episodes
       - ch12.resume_every
@@ -1197,9 +1259,8 @@ stages:
       - pipeline/_ch12.py
       - ${data_dir}/ch12/train/drl_s${item.seed}
       - ${data_dir}/ch12/operator/test
-      - selfconf/teleop/training.py
-      - selfconf/teleop/bags.py
-      - selfconf/teleop/rewards.py
+      - selfconf/chapters/ch12/specs.py
+      - selfconf/chapters/ch12/bags.py
       - selfconf/envs/teleoperation.py
       - selfconf/robots/ur5.py
       - selfconf/rl/naf.py
@@ -1220,10 +1281,11 @@ stages:
       - selfconf/rl/training.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
-      - selfconf/teleop/__init__.py
-      - selfconf/teleop/operator.py
+      - selfconf/chapters/ch12/operator.py
       - selfconf/rl/runs.py
       - selfconf/bagio.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch12/__init__.py
     params:
       - ch12.reward
       - ch12.env
@@ -1242,10 +1304,9 @@ stages:
       - ${data_dir}/ch12/train/drl_s${ch12.eval.experiment_seed}
       - ${data_dir}/ch12/operator/experiments
       - ${data_dir}/ch12/operator/fast
-      - selfconf/teleop/experiments.py
-      - selfconf/teleop/training.py
-      - selfconf/teleop/bags.py
-      - selfconf/teleop/rewards.py
+      - selfconf/chapters/ch12/experiments.py
+      - selfconf/chapters/ch12/specs.py
+      - selfconf/chapters/ch12/bags.py
       - selfconf/mpc/teleop_mpc.py
       - selfconf/envs/teleoperation.py
       - selfconf/robots/ur5.py
@@ -1268,10 +1329,11 @@ stages:
       - selfconf/rl/training.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
-      - selfconf/teleop/__init__.py
-      - selfconf/teleop/operator.py
+      - selfconf/chapters/ch12/operator.py
       - selfconf/rl/runs.py
       - selfconf/bagio.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch12/__init__.py
     params:
       - ch12.reward
       - ch12.env
@@ -1291,9 +1353,9 @@ stages:
       - ${data_dir}/ch12/train
       - ${data_dir}/ch12/eval
       - ${data_dir}/ch12/experiments
-      - selfconf/report/summary_ch12.py
-      - selfconf/report/figures_ch12.py
-      - selfconf/report/figures_ch10.py
+      - selfconf/chapters/ch12/summary.py
+      - selfconf/chapters/ch12/figures.py
+      - selfconf/chapters/ch10/figures.py
       - selfconf/report/stats.py
       - selfconf/report/plotting.py
       - selfconf/io.py
@@ -1319,14 +1381,14 @@ stages:
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
       - selfconf/robots/ur5.py
-      - selfconf/teleop/__init__.py
-      - selfconf/teleop/bags.py
-      - selfconf/teleop/experiments.py
-      - selfconf/teleop/operator.py
-      - selfconf/teleop/rewards.py
-      - selfconf/teleop/training.py
+      - selfconf/chapters/ch12/bags.py
+      - selfconf/chapters/ch12/experiments.py
+      - selfconf/chapters/ch12/operator.py
+      - selfconf/chapters/ch12/specs.py
       - selfconf/rl/runs.py
       - selfconf/bagio.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch12/__init__.py
     params:
       - ch12.seeds
       - ch12.eval
@@ -1351,7 +1413,7 @@ stages:
     cmd: python pipeline/ch13_train.py
     deps:
       - pipeline/ch13_train.py
-      - selfconf/rl/vt6.py
+      - selfconf/chapters/ch13/specs.py
       - selfconf/envs/vt6.py
       - selfconf/envs/weld.py
       - selfconf/robots/epson_vt6.py
@@ -1372,9 +1434,11 @@ stages:
       - selfconf/errors.py
       - selfconf/io.py
       - selfconf/rl/__init__.py
-      - selfconf/rl/evaluation.py
+      - selfconf/chapters/ch09/evaluation.py
       - selfconf/robots/__init__.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch13/__init__.py
     params:
       - ch9.reward
       - ch9.env
@@ -1397,7 +1461,7 @@ stages:
     deps:
       - pipeline/ch13_replay.py
       - selfconf/replay
-      - selfconf/rl/vt6.py
+      - selfconf/chapters/ch13/specs.py
       - selfconf/envs/vt6.py
       - selfconf/envs/weld.py
       - selfconf/robots/epson_vt6.py
@@ -1421,14 +1485,16 @@ stages:
       - selfconf/io.py
       - selfconf/planning/__init__.py
       - selfconf/rl/__init__.py
-      - selfconf/rl/evaluation.py
+      - selfconf/chapters/ch09/evaluation.py
       - selfconf/rl/noise.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
-      - selfconf/teleop/__init__.py
-      - selfconf/teleop/bags.py
+      - selfconf/chapters/ch12/bags.py
       - selfconf/rl/runs.py
       - selfconf/bagio.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch13/__init__.py
+      - selfconf/chapters/ch13/bridge.py
     params:
       - ch9.env
       - ch9.reward
@@ -1444,11 +1510,11 @@ stages:
     cmd: python pipeline/ch13_summary.py
     deps:
       - pipeline/ch13_summary.py
-      - selfconf/report/summary_ch13.py
-      - selfconf/report/figures_ch13.py
+      - selfconf/chapters/ch13/summary.py
+      - selfconf/chapters/ch13/figures.py
       - selfconf/report/plotting.py
       - selfconf/replay/bags.py
-      - selfconf/replay/analysis.py
+      - selfconf/chapters/ch13/analysis.py
       - selfconf/robots/epson_vt6.py
       - ${data_dir}/ch13/train/vt6_s${ch13.seed}/episodes.json
       - ${data_dir}/ch13/replay
@@ -1470,27 +1536,28 @@ stages:
       - selfconf/planning/kinematics.py
       - selfconf/planning/sbl.py
       - selfconf/replay/__init__.py
-      - selfconf/replay/bridge.py
+      - selfconf/chapters/ch13/bridge.py
       - selfconf/replay/client.py
       - selfconf/replay/motion.py
       - selfconf/replay/spel.py
       - selfconf/report/__init__.py
-      - selfconf/report/figures_ch10.py
-      - selfconf/report/figures_ch12.py
+      - selfconf/chapters/ch10/figures.py
+      - selfconf/chapters/ch12/figures.py
       - selfconf/rl/__init__.py
-      - selfconf/rl/evaluation.py
+      - selfconf/chapters/ch09/evaluation.py
       - selfconf/rl/naf.py
       - selfconf/rl/noise.py
       - selfconf/rl/policies.py
       - selfconf/rl/training.py
-      - selfconf/rl/vt6.py
+      - selfconf/chapters/ch13/specs.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
       - selfconf/robots/ur5.py
-      - selfconf/teleop/__init__.py
-      - selfconf/teleop/bags.py
+      - selfconf/chapters/ch12/bags.py
       - selfconf/rl/runs.py
       - selfconf/bagio.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch13/__init__.py
     params:
       - ch9.env
       - ch9.scene
@@ -1546,16 +1613,35 @@ stages:
       - selfconf/errors.py
       - selfconf/io.py
       - selfconf/rl/__init__.py
-      - selfconf/rl/ablation.py
-      - selfconf/rl/evaluation.py
+      - selfconf/chapters/ch09/ablation.py
+      - selfconf/chapters/ch09/evaluation.py
       - selfconf/rl/naf.py
       - selfconf/rl/noise.py
       - selfconf/rl/policies.py
       - selfconf/rl/training.py
       - selfconf/robots/__init__.py
       - selfconf/robots/comau_smart3.py
-      - selfconf/rl/avoidance.py
+      - selfconf/chapters/ch09/specs.py
       - selfconf/rl/runs.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch02/__init__.py
+      - selfconf/chapters/ch02/verdicts.py
+      - selfconf/chapters/ch05/__init__.py
+      - selfconf/chapters/ch05/verdicts.py
+      - selfconf/chapters/ch06/__init__.py
+      - selfconf/chapters/ch06/verdicts.py
+      - selfconf/chapters/ch09/__init__.py
+      - selfconf/chapters/ch09/ablation_report.py
+      - selfconf/chapters/ch09/verdicts.py
+      - selfconf/chapters/ch10/__init__.py
+      - selfconf/chapters/ch10/verdicts.py
+      - selfconf/chapters/ch11/__init__.py
+      - selfconf/chapters/ch11/verdicts.py
+      - selfconf/chapters/ch12/__init__.py
+      - selfconf/chapters/ch12/verdicts.py
+      - selfconf/chapters/ch13/__init__.py
+      - selfconf/chapters/ch13/verdicts.py
+      - selfconf/thesis_tables.py
     params:
       - report
       - metrics_dir

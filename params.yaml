@@ -150,7 +150,8 @@ ch9:                       # Chapter 9: end-to-end collision avoidance with NAF 
     obstacle_motion: {p_reverse: 0.02, p_stop: 0.01, stop_steps: [5, 30]}   # ours
     obstacle_contacts: false   # the sphere respondable (pushes the arm): D9.13
   env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 190.0,   # velocity_gain ours (< 1/physics_dt)
-        action_bound: 1.0}   # qdot* within +-1 rad/s (speed_limits: each joint's maximum speed; per joint: a list); D9.11
+        action_bound: 1.0,   # qdot* within +-1 rad/s (speed_limits: each joint's maximum speed; per joint: a list); D9.11
+        random_init_range: 1.0}   # random_init draws q0 from this fraction of each joint's range around home (D9.16)
   naf: &ch9_naf             # anchor: ch12.naf inherits it (<<: *ch9_naf)
     learning_rate: 1.0e-3
     learning_rate_final: 1.0e-5   # linear decay of eta over the training (D9.15; null: constant)
@@ -262,7 +263,8 @@ ch12:                      # Chapter 12: UR5 teleoperation, NAF (Table 12.1) aga
   resume_every: 50
   reward: {c1: 1000.0, c2: 200.0, c3: 60.0, delta: 0.1, p: 8.0, d_ref: 0.1, k_r: 2.0}   # Table 12.1 (k_r: Eq 9.10)
   env: {n_steps: 360, control_dt: 0.05, physics_dt: 0.005, velocity_gain: 190.0,     # Table 12.1, Sec 12.2.1
-        action_bound: 1.0}   # qdot* within +-1 rad/s, as ch9.env (D9.11); the MPC keeps the UR5's speed limits
+        action_bound: 1.0,   # qdot* within +-1 rad/s, as ch9.env (D9.11); the MPC keeps the UR5's speed limits
+        random_init_range: 1.0}   # as ch9.env (the UR5's episodes start at home: unused)
   naf:                     # ch9.naf (Table 9.1, eta's decay D9.15) but for the replay capacity
     <<: *ch9_naf
     buffer_size: 252000    # a whole training (700 x 360)
@@ -272,7 +274,7 @@ ch12:                      # Chapter 12: UR5 teleoperation, NAF (Table 12.1) aga
     table_centre: [0.0, 0.25]
     box_centre: [0.0, 0.42]
     box_size: [0.20, 0.16, 0.30]
-  operator:                # the generated operator data set (selfconf/teleop/operator.py)
+  operator:                # the generated operator data set (selfconf/chapters/ch12/operator.py)
     topic: /arm_tracker/hand   # geometry_msgs/PointStamped in the bags (ours)
     frame_id: base         # header.frame_id: the robot frame O-xyz
     rate_hz: 20.0          # one point per control step (50 ms)

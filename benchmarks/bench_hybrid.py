@@ -7,14 +7,14 @@ Usage (from the repository root)::
 
 What it measures, in one run on one core:
 
-* the planning study of :mod:`selfconf.planning.study` (``ch11.planning_problems`` problems): wall
+* the planning study of :mod:`selfconf.chapters.ch11.study` (``ch11.planning_problems`` problems): wall
   time of each SBL query with the obstacle in the validity checker and without it;
 * per control step in Case C's scene: the APF torque law over the 10 physics steps of a control step
   (:func:`selfconf.planning.apf.APF.torque` only) against the Case C policy's action mu(x) on the
   same states: its network's forward pass (batch 1, ``torch.no_grad``), and SB3's ``predict``
   (with its input conversion overhead);
 * evaluation throughput: control steps per second of one episode run alone against
-  ``ch11.protocol.batch`` episodes side by side (:func:`selfconf.planning.protocol.run_episodes`),
+  ``ch11.protocol.batch`` episodes side by side (:func:`selfconf.chapters.ch11.protocol.run_episodes`),
   end-to-end and hybrid, and the full protocol's time at that rate on the cores of this machine.
 
 Writes ``benchmarks/results/ch11_time.json`` (read by ``ch11_summary`` for Figure 11.1 and by the
@@ -47,8 +47,10 @@ def apf_vs_drl(p, steps: int = 120) -> dict:
     import mujoco
     import torch
 
+    from selfconf.chapters.ch11 import cases
+    from selfconf.chapters.ch11 import scenarios
     from selfconf.envs import multi_obstacle as mo
-    from selfconf.planning import apf, cases, scenarios
+    from selfconf.planning import apf
     from selfconf.rl.training import WEIGHTS, load_weights, make_naf
     from selfconf.robots import comau_smart3 as robot
 
@@ -84,8 +86,8 @@ def apf_vs_drl(p, steps: int = 120) -> dict:
 
 
 def throughput(p) -> dict:
-    from selfconf.planning import protocol as P
-    from selfconf.planning import scenarios
+    from selfconf.chapters.ch11 import protocol as P
+    from selfconf.chapters.ch11 import scenarios
 
     name = next(iter(p.ch11.scenarios))
     predict = scenarios.load_policy(p, name)
@@ -114,7 +116,7 @@ def main(argv=None) -> int:
     ap.add_argument("--problems", type=int, default=None)
     args = ap.parse_args(argv)
     p = load_params(args.params)
-    from selfconf.planning import study
+    from selfconf.chapters.ch11 import study
 
     res = {k: v.tolist() for k, v in study.run(p, args.problems).items()}
     w, wo = np.mean(res["with_s"]), np.mean(res["without_s"])

@@ -37,9 +37,9 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+from selfconf.chapters.ch05.experiments import run_case  # noqa: E402
 from selfconf.config import load_params  # noqa: E402
 from selfconf.control.cases import comau_example  # noqa: E402
-from selfconf.control.experiments import run_case  # noqa: E402
 from selfconf.control.switched import Reference  # noqa: E402
 
 

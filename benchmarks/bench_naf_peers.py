@@ -52,10 +52,10 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+from selfconf.chapters.ch09.specs import make_gym  # noqa: E402
 from selfconf.config import load_params  # noqa: E402
 from selfconf.rl import NAF  # noqa: E402
 from selfconf.rl.noise import DecayingOUNoise  # noqa: E402
-from selfconf.rl.avoidance import make_gym  # noqa: E402
 from selfconf.rl.training import EpisodeSeeding, make_naf  # noqa: E402
 
 ALGOS = ("NAF", "DDPG", "TD3", "pfrl_NAF")

@@ -18,8 +18,8 @@ from pathlib import Path
 import torch
 from stable_baselines3.common.vec_env import DummyVecEnv
 
+from selfconf.chapters.ch09.specs import make_gym
 from selfconf.config import load_params
-from selfconf.rl.avoidance import make_gym
 from selfconf.rl.training import make_naf
 
 

@@ -30,9 +30,9 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+from selfconf.chapters.ch09.specs import make_gym  # noqa: E402
+from selfconf.chapters.ch10 import transfer as T  # noqa: E402
 from selfconf.config import load_params  # noqa: E402
-from selfconf.rl import transfer as T  # noqa: E402
-from selfconf.rl.avoidance import make_gym  # noqa: E402
 from selfconf.rl.training import EpisodeSeeding, make_naf  # noqa: E402
 
 RESULTS = ROOT / "benchmarks" / "results" / "transfer_time.json"

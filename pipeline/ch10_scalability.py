@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import argparse
 
+from selfconf.chapters.ch10.transfer import run_spec, source_of
 from selfconf.config import load_params
 from selfconf.errors import run_main
 from selfconf.rl import runs
-from selfconf.rl.transfer import run_spec, source_of
 
 
 def main(argv=None):

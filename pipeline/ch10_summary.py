@@ -12,12 +12,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from selfconf.chapters.ch10 import figures as F
+from selfconf.chapters.ch10.summary import summary
 from selfconf.config import load_params
 from selfconf.errors import run_main
 from selfconf.io import write_json
-from selfconf.report import figures_ch10 as F
 from selfconf.report.plotting import figure_path
-from selfconf.report.summary_ch10 import summary
 
 
 def main(argv=None):

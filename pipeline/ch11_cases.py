@@ -11,11 +11,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from selfconf.chapters.ch11 import cases
+from selfconf.chapters.ch11.scenarios import load_policy
 from selfconf.config import load_params
 from selfconf.errors import run_main
 from selfconf.io import save_npz
-from selfconf.planning import cases
-from selfconf.planning.scenarios import load_policy
 
 
 def main(argv=None):

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import argparse
 
+from selfconf.chapters.ch11.protocol import STRATEGIES, evaluate, shard_reps
+from selfconf.chapters.ch11.scenarios import scenario
 from selfconf.config import load_params
 from selfconf.errors import run_main
-from selfconf.planning.protocol import STRATEGIES, evaluate, shard_reps
-from selfconf.planning.scenarios import scenario
 
 
 def main(argv=None):

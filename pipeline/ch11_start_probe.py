@@ -14,11 +14,11 @@ import argparse
 
 import numpy as np
 
+from selfconf.chapters.ch11.protocol import STARTS, start_probe, start_probe_path
+from selfconf.chapters.ch11.scenarios import scenario
 from selfconf.config import load_params
 from selfconf.errors import run_main
 from selfconf.io import save_npz
-from selfconf.planning.protocol import STARTS, start_probe, start_probe_path
-from selfconf.planning.scenarios import scenario
 
 
 def main(argv=None):

@@ -13,12 +13,12 @@ import argparse
 import json
 from pathlib import Path
 
+from selfconf.chapters.ch11 import figures as F
+from selfconf.chapters.ch11.summary import summary
 from selfconf.config import load_params
 from selfconf.errors import run_main
 from selfconf.io import write_json
-from selfconf.report import figures_ch11 as F
 from selfconf.report.plotting import figure_path
-from selfconf.report.summary_ch11 import summary
 
 BENCH = Path("benchmarks/results/ch11_time.json")
 SCENARIO_FIGURES = {"A": ("11.2", "single obstacle, planar"), "B": ("11.3", "single obstacle, spatial"),

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import argparse
 
+from selfconf.chapters.ch11.scenarios import case_c_spec
 from selfconf.config import load_params
 from selfconf.errors import run_main
-from selfconf.planning.scenarios import case_c_spec
 from selfconf.rl import runs
 
 

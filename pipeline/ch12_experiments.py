@@ -21,11 +21,11 @@ from pathlib import Path
 
 from _ch12 import parse
 
+from selfconf.chapters.ch12.experiments import experiment_set, experiments_dir
+from selfconf.chapters.ch12.specs import load_policy, run_paths
 from selfconf.errors import run_main
 from selfconf.io import save_npz, write_json
 from selfconf.rl.training import WEIGHTS
-from selfconf.teleop.experiments import experiment_set, experiments_dir
-from selfconf.teleop.training import load_policy, run_paths
 
 
 def main(argv=None):

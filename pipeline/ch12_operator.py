@@ -15,11 +15,11 @@ import shutil
 import numpy as np
 from _ch12 import parse
 
+from selfconf.chapters.ch12.bags import write_set
+from selfconf.chapters.ch12.operator import crosses_obstacle, generate_sets
+from selfconf.chapters.ch12.specs import operator_dir
 from selfconf.errors import run_main
 from selfconf.io import write_json
-from selfconf.teleop.bags import write_set
-from selfconf.teleop.operator import crosses_obstacle, generate_sets
-from selfconf.teleop.training import operator_dir
 
 
 def main(argv=None):

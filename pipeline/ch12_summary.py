@@ -12,11 +12,11 @@ from pathlib import Path
 
 from _ch12 import parse
 
+from selfconf.chapters.ch12 import figures as F
+from selfconf.chapters.ch12.summary import summary
 from selfconf.errors import run_main
 from selfconf.io import write_json
-from selfconf.report import figures_ch12 as F
-from selfconf.report.plotting import figure_path
-from selfconf.report.summary_ch12 import summary
+from selfconf.report.plotting import fig_learning, figure_path
 
 
 def main(argv=None):
@@ -24,7 +24,7 @@ def main(argv=None):
     metrics, rows, traces = summary(p)
     write_json(Path(p.metrics_dir) / "ch12.json", metrics)
     dt = p.ch12.env.control_dt
-    F.fig_learning(rows, figure_path(p.figures_dir, "12.3"), "Fig 12.3: UR5 teleoperation, reward per training episode")
+    fig_learning(rows, figure_path(p.figures_dir, "12.3"), "Fig 12.3: UR5 teleoperation, reward per training episode")
     for name, (fs, ft), what in (("set1", ("12.4", "12.5"), "Set 1 (DRL live, MPC on the recording)"),
                                  ("set2", ("12.6", "12.7"), "Set 2 (MPC live, faster reference, DRL on the recording)")):
         F.fig_joint_speeds(traces[name], dt, figure_path(p.figures_dir, fs), f"Fig {fs}: joint speed references, {what}")

@@ -12,12 +12,12 @@ from __future__ import annotations
 
 from _ch12 import parse
 
+from selfconf.chapters.ch12.bags import read_set
+from selfconf.chapters.ch12.specs import load_policy, operator_dir, run_paths, test_policy
 from selfconf.errors import run_main
 from selfconf.io import write_json
-from selfconf.rl.training import WEIGHTS
-from selfconf.teleop.bags import read_set
 from selfconf.rl.runs import greedy
-from selfconf.teleop.training import load_policy, operator_dir, run_paths, test_policy
+from selfconf.rl.training import WEIGHTS
 
 
 def main(argv=None):

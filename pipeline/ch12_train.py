@@ -11,10 +11,10 @@ from __future__ import annotations
 
 from _ch12 import parse
 
+from selfconf.chapters.ch12.bags import read_set
+from selfconf.chapters.ch12.specs import operator_dir, run_paths, run_spec
 from selfconf.errors import run_main
-from selfconf.teleop.bags import read_set
 from selfconf.rl import runs
-from selfconf.teleop.training import operator_dir, run_paths, run_spec
 
 
 def main(argv=None):

@@ -4,7 +4,7 @@
 
 Starts the controller emulator (a TCP server on ``ch13.bridge.host``, an ephemeral port unless
 ``ch13.bridge.port``), runs the hybrid spot-welding task on the virtual VT6 with the streaming bridge
-(:mod:`selfconf.replay.bridge`) and writes ``<data_dir>/ch13/replay/``: ``virtual/`` and ``real/``
+(:mod:`selfconf.chapters.ch13.bridge`) and writes ``<data_dir>/ch13/replay/``: ``virtual/`` and ``real/``
 (ROS 2 bags: sensor_msgs/JointState, geometry_msgs/PointStamped) and ``run.json``.
 """
 
@@ -13,11 +13,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from selfconf.chapters.ch13 import bridge
+from selfconf.chapters.ch13 import specs as vt6
 from selfconf.config import load_params
 from selfconf.errors import run_main
-from selfconf.replay import bridge
 from selfconf.replay.server import ServerThread
-from selfconf.rl import runs, vt6
+from selfconf.rl import runs
 
 
 def main(argv=None):

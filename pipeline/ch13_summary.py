@@ -11,12 +11,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from selfconf.chapters.ch13 import figures as F
+from selfconf.chapters.ch13.summary import summary
 from selfconf.config import load_params
 from selfconf.errors import run_main
 from selfconf.io import write_json
-from selfconf.report import figures_ch13 as F
 from selfconf.report.plotting import figure_path
-from selfconf.report.summary_ch13 import summary
 
 
 def main(argv=None):

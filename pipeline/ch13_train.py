@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import argparse
 
+from selfconf.chapters.ch13 import specs as vt6
 from selfconf.config import load_params
 from selfconf.errors import run_main
-from selfconf.rl import runs, vt6
+from selfconf.rl import runs
 
 
 def main(argv=None):

@@ -10,8 +10,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from selfconf.chapters.ch05.experiments import comau_table
 from selfconf.config import load_params
-from selfconf.control.experiments import comau_table
 from selfconf.errors import run_main
 from selfconf.io import write_json
 

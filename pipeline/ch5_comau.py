@@ -12,11 +12,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from selfconf.chapters.ch05 import figures as F
+from selfconf.chapters.ch05.experiments import comau_table
 from selfconf.config import load_params
-from selfconf.control.experiments import comau_table
 from selfconf.errors import run_main
 from selfconf.io import save_npz, write_json
-from selfconf.report import figures_ch5 as F
 from selfconf.report.plotting import figure_path
 
 #: Thesis figure numbers of each example: references, Sigma, panel, and (ex1 only) vel/acc.

@@ -14,11 +14,11 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from selfconf.chapters.ch05 import figures as F
+from selfconf.chapters.ch05.experiments import profile_rows
 from selfconf.config import load_params
-from selfconf.control.experiments import profile_rows
 from selfconf.errors import run_main
 from selfconf.io import write_json
-from selfconf.report import figures_ch5 as F
 from selfconf.report.plotting import figure_path
 
 

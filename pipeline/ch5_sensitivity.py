@@ -14,8 +14,8 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from selfconf.chapters.ch05.experiments import sensitivity_rows, sensitivity_variants
 from selfconf.config import load_params
-from selfconf.control.experiments import sensitivity_rows, sensitivity_variants
 from selfconf.errors import run_main
 from selfconf.io import write_json
 

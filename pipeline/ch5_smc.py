@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from selfconf.chapters.ch05.smc_example import decay_rate, simulate_relay_smc
 from selfconf.config import load_params
-from selfconf.control.smc_example import decay_rate, simulate_relay_smc
 from selfconf.errors import run_main
 from selfconf.io import save_figure, write_json
 from selfconf.report.plotting import MEAS_COLOR, REF_COLOR, figure_path, subplots

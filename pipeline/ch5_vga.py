@@ -11,12 +11,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from selfconf.chapters.ch05 import figures as F
+from selfconf.chapters.ch05.experiments import run_case, sliding_band
 from selfconf.config import load_params
 from selfconf.control.cases import vga_case
-from selfconf.control.experiments import run_case, sliding_band
 from selfconf.errors import run_main
 from selfconf.io import save_npz, write_json
-from selfconf.report import figures_ch5 as F
 from selfconf.report.plotting import figure_path
 
 

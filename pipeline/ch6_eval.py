@@ -12,10 +12,10 @@ from __future__ import annotations
 from _run_args import parse_run
 from tqdm import tqdm
 
+from selfconf.chapters.ch06.specs import parse_cost, run_spec, validate, validation_set
 from selfconf.errors import run_main
 from selfconf.io import save_npz, write_json
 from selfconf.rl.runs import greedy
-from selfconf.rl.switching import parse_cost, run_spec, validate, validation_set
 
 
 def main(argv=None):

@@ -13,13 +13,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from selfconf.chapters.ch06 import figures as F
+from selfconf.chapters.ch06.specs import cost_text, run_paths
+from selfconf.chapters.ch06.summary import summary
 from selfconf.config import load_params
 from selfconf.errors import run_main
 from selfconf.io import load_npz, write_json
-from selfconf.report import figures_ch6 as F
 from selfconf.report.plotting import figure_path
-from selfconf.report.summary_ch6 import summary
-from selfconf.rl.switching import cost_text, run_paths
 
 
 def main(argv=None):

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 from _run_args import parse_run
 
+from selfconf.chapters.ch06.specs import run_spec
 from selfconf.errors import run_main
 from selfconf.rl import runs
-from selfconf.rl.switching import run_spec
 
 
 def main(argv=None):

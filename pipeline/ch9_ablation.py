@@ -14,9 +14,9 @@ from __future__ import annotations
 
 import argparse
 
+from selfconf.chapters.ch09.ablation import variant_population
 from selfconf.config import load_params
 from selfconf.errors import run_main
-from selfconf.rl.ablation import variant_population
 
 
 def main(argv=None):

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import argparse
 
+from selfconf.chapters.ch09.ablation_report import write_metrics
 from selfconf.config import load_params
 from selfconf.errors import run_main
-from selfconf.report.ablation_ch9 import write_metrics
 
 
 def main(argv=None):

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from _run_args import parse_run
 
+from selfconf.chapters.ch09.evaluation import evaluate_run
 from selfconf.errors import run_main
-from selfconf.rl.evaluation import evaluate_run
 from selfconf.rl.training import RunPaths
 
 

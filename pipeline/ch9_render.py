@@ -28,10 +28,10 @@ os.environ["MUJOCO_GL"] = "disable" if _NO_GL else "egl"
 
 from _run_args import parse_run  # noqa: E402
 
+from selfconf.chapters.ch09 import figures as F  # noqa: E402
+from selfconf.chapters.ch09.specs import run_spec  # noqa: E402
 from selfconf.errors import run_main
-from selfconf.report import figures_ch9 as F  # noqa: E402
 from selfconf.report.plotting import figure_path  # noqa: E402
-from selfconf.rl.avoidance import run_spec  # noqa: E402
 from selfconf.rl.training import RunPaths  # noqa: E402
 
 #: Control steps at which a frame is taken (0.05 s each: 0, 3, 6, 9, 12, 15 s).

@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import argparse
 
+from selfconf.chapters.ch09 import figures as F
 from selfconf.config import load_params
 from selfconf.errors import run_main
-from selfconf.report import figures_ch9 as F
 from selfconf.report.plotting import figure_path
 
 

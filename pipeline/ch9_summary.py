@@ -13,12 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
+from selfconf.chapters.ch09 import figures as F
+from selfconf.chapters.ch09.summary import summary
 from selfconf.config import load_params
 from selfconf.errors import run_main
 from selfconf.io import load_npz, write_json
-from selfconf.report import figures_ch9 as F
 from selfconf.report.plotting import figure_path
-from selfconf.report.summary_ch9 import summary
 from selfconf.rl.training import RunPaths
 
 

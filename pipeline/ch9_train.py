@@ -3,7 +3,7 @@
     python pipeline/ch9_train.py --case case4 --seed 0 [--params params.yaml]
 
 The run is trained in its case's population (every seed of ``ch9.seeds`` in one process,
-``selfconf.rl.population``): the first of the case's stages to run trains them all into
+``selfconf.chapters.ch09.population``): the first of the case's stages to run trains them all into
 ``<data_dir>/ch9/.population/<case>/`` and each stage copies its own run out. Writes
 ``<data_dir>/ch9/train/<case>_s<seed>/`` (weights.npz, episodes.json, and checkpoints/ for
 ``ch9.checkpoint_case``) and ``<data_dir>/ch9/models/<case>_s<seed>/`` (model.zip,
@@ -15,8 +15,8 @@ from __future__ import annotations
 
 from _run_args import parse_run
 
+from selfconf.chapters.ch09.population import train_ch9_member
 from selfconf.errors import run_main
-from selfconf.rl.population import train_ch9_member
 
 
 def main(argv=None):

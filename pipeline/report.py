@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import argparse
 
+from selfconf import thesis_tables
 from selfconf.config import load_params
 from selfconf.errors import run_main
-from selfconf.report import thesis_tables
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -263,7 +263,7 @@ def _unshipped(order, todo, stages, graph) -> dict[str, str]:
 def _population_order(addresses: list[str]) -> list[str]:
     """Members trained in populations (``ch9_train@<case>-<seed>``: one population per case) in
     seed-major order, so that the parallel jobs start different populations and the later members
-    copy their runs from a finished one (selfconf.rl.population); other groups keep DVC's order."""
+    copy their runs from a finished one (selfconf.chapters.ch09.population); other groups keep DVC's order."""
     def seed_major(a: str) -> tuple:
         group, _, item = a.partition("@")
         case, _, seed = item.rpartition("-")
@@ -503,6 +503,82 @@ def _tracked_changes() -> list[str]:
     return [line[3:] for line in out.splitlines()]
 
 
+def numeric_difference(old: bytes, new: bytes, suffix: str) -> tuple[float, float] | None:
+    """How two versions of a JSON or npz output differ: (relative, absolute), the largest
+    difference of their floats relative to the largest magnitude of its array (a JSON list of
+    floats, an npz array, or a single number; floored at 1e-6) and the largest absolute one, when
+    everything else (keys, lengths, shapes, dtypes, integers, booleans, strings, where NaNs are) is
+    equal; else None (they differ in substance, or the format is neither)."""
+    import io
+
+    import numpy as np
+
+    def floats(a, b) -> tuple[float, float]:
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        if a.shape != b.shape or not np.array_equal(np.isnan(a), np.isnan(b)):
+            raise ValueError
+        if a.size == 0:
+            return 0.0, 0.0
+        a, b = np.nan_to_num(a, nan=0.0), np.nan_to_num(b, nan=0.0)
+        diff = float(np.max(np.abs(a - b)))
+        return diff / max(float(np.max(np.abs(a))), float(np.max(np.abs(b))), 1e-6), diff
+
+    def worst(pairs) -> tuple[float, float]:
+        rel, ab = zip(*pairs) if pairs else ((0.0,), (0.0,))
+        return max(rel), max(ab)
+
+    def walk(a, b) -> tuple[float, float]:
+        if isinstance(a, dict) or isinstance(b, dict):
+            if not (isinstance(a, dict) and isinstance(b, dict)) or a.keys() != b.keys():
+                raise ValueError
+            return worst([walk(a[k], b[k]) for k in a])
+        if isinstance(a, list) or isinstance(b, list):
+            if not (isinstance(a, list) and isinstance(b, list)) or len(a) != len(b):
+                raise ValueError
+            if a and all(type(x) is float for x in a + b):  # a list of floats: one array
+                return floats(a, b)
+            return worst([walk(x, y) for x, y in zip(a, b)])
+        if type(a) is float and type(b) is float:
+            return floats(a, b)
+        if type(a) is not type(b) or a != b:  # ints, booleans, strings, None; an int that became a float
+            raise ValueError
+        return 0.0, 0.0
+
+    try:
+        if suffix == ".json":
+            return walk(json.loads(old), json.loads(new))
+        if suffix == ".npz":
+            with np.load(io.BytesIO(old)) as fa, np.load(io.BytesIO(new)) as fb:
+                if sorted(fa.files) != sorted(fb.files):
+                    return None
+                pairs = []
+                for k in fa.files:
+                    x, y = fa[k], fb[k]
+                    if x.shape != y.shape or x.dtype != y.dtype:
+                        return None
+                    if np.issubdtype(x.dtype, np.floating):
+                        pairs.append(floats(x, y))
+                    elif not np.array_equal(x, y):
+                        return None
+                return worst(pairs)
+    except (ValueError, OSError):
+        return None
+    return None
+
+
+def float_drift(paths: list[str]) -> dict[str, tuple[float, float] | None]:
+    """:func:`numeric_difference` against the commit (HEAD) of each differing JSON or npz output."""
+    out = {}
+    for path in paths:
+        suffix = Path(path).suffix
+        if suffix not in (".json", ".npz") or not Path(path).is_file():
+            continue
+        old = subprocess.run(["git", "show", f"HEAD:{path}"], capture_output=True)
+        if old.returncode == 0:
+            out[path] = numeric_difference(old.stdout, Path(path).read_bytes(), suffix)
+    return out
+
+
 def _push() -> None:
     remote = subprocess.run([sys.executable, "-m", "dvc", "remote", "default"], capture_output=True, text=True)
     name = remote.stdout.strip()
@@ -574,6 +650,16 @@ def main(argv=None) -> int:
         if changed:
             print(f"verify: {len(changed)} output(s) differ from the commit: {_some(changed, 10)} "
                   "(`git diff` shows how)", file=sys.stderr)
+            drift = float_drift(changed)
+            for path, d in drift.items():
+                print(f"  {path}: " + ("differs in substance (keys, shapes, integers or text)" if d is None else
+                                       f"only floats differ, by at most {d[0]:.1e} of their array's magnitude "
+                                       f"({d[1]:.1e} absolute)"), file=sys.stderr)
+            outputs = [c for c in changed if c != "dvc.lock"]
+            if drift and set(drift) == set(outputs) and None not in drift.values():
+                print("verify: every differing number is a float that moved, no count or shape: the "
+                      "float kernels of another kind of CPU than the one that made them (docs/architecture.md, "
+                      "Determinism)", file=sys.stderr)
             return 1
         print(f"verify: dvc.lock and the tracked outputs of {runner.total_runs} re-derived run(s) are "
               "byte-identical to the commit" + (f"; {len(unshipped)} stage(s) left out (above)" if unshipped else ""))

@@ -6,10 +6,9 @@
 A stage runs ``python pipeline/<script>.py``; the code it depends on is the script and every
 ``selfconf`` module and ``pipeline/_*.py`` helper it imports, transitively, at module level or
 inside a function (read from the source, so a lazy import counts as well), with the ``__init__.py``
-of each package on the way. One import is not in the source: ``selfconf.report.claims`` loads every
-``selfconf/report/verdicts_*.py`` by name (:data:`DYNAMIC`). A dep is covered by itself or by a
-folder dep above it. Without this, a change in an unlisted module would not rerun the stage, and
-``dvc.lock`` could claim results that the code no longer produces.
+of each package on the way (no module imports another by name at run time). A dep is covered by
+itself or by a folder dep above it. Without this, a change in an unlisted module would not rerun
+the stage, and ``dvc.lock`` could claim results that the code no longer produces.
 """
 
 from __future__ import annotations
@@ -23,8 +22,6 @@ from pathlib import Path
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
-#: Modules that import others by name at run time: module -> glob of what they load.
-DYNAMIC = {"selfconf/report/claims.py": "selfconf/report/verdicts_*.py"}
 SCRIPT = re.compile(r"python (pipeline/[\w/]+\.py)")
 
 
@@ -61,9 +58,6 @@ def _imported(root: Path, path: Path) -> set[Path]:
                     out.add(f)
         elif name.startswith("_") and (root / "pipeline" / f"{name}.py").is_file():
             out.add(root / "pipeline" / f"{name}.py")
-    for module, pattern in DYNAMIC.items():
-        if root / module in out or path == root / module:
-            out |= set(root.glob(pattern))
     return out
 
 

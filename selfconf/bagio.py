@@ -1,6 +1,6 @@
 """ROS 2 bag basics that Chapters 12 (operator recordings) and 13 (replay runs) share: the message
 type store, the stamps of a uniform clock and the check of a point series. Reading and writing
-bags of each kind stays with its chapter (:mod:`selfconf.teleop.bags`, :mod:`selfconf.replay.bags`)."""
+bags of each kind stays with its chapter (:mod:`selfconf.chapters.ch12.bags`, :mod:`selfconf.replay.bags`)."""
 
 from __future__ import annotations
 

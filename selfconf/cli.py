@@ -117,9 +117,9 @@ def inspect(path: str) -> list[str]:
 
 def rollout(case: str, weights: str, params: str, sims: int, seed: int | None) -> list[str]:
     """Roll the policy in ``weights`` out in ``case`` and print the test indices per simulation."""
+    from selfconf.chapters.ch09.evaluation import rollouts, scene_seeds
+    from selfconf.chapters.ch09.specs import run_spec
     from selfconf.config import load_params
-    from selfconf.rl.avoidance import run_spec
-    from selfconf.rl.evaluation import rollouts, scene_seeds
     from selfconf.rl.runs import greedy
     from selfconf.rl.training import RunPaths
 

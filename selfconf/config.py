@@ -436,9 +436,17 @@ class EnvCfg(Strict):
     #: value for every joint, or one per joint; a joint's bound is never above its speed limit. The
     #: policy's tanh output spans [-bound, bound] (the thesis gives no bound on qdot*: D9.11).
     action_bound: Literal["speed_limits"] | PosFloat | tuple[PosFloat, ...]
+    #: A case's random initial configuration (``random_init``) is drawn uniformly from this fraction
+    #: of each joint's range around home: 1 is the whole range (Sec 9.5, "sampling with a uniform
+    #: distribution over each joint's motion range"); below 1, the "randomly perturbed" home of the
+    #: same section (D9.16).
+    random_init_range: PosFloat
 
     @model_validator(mode="after")
     def _substeps(self) -> "EnvCfg":
+        if self.random_init_range > 1.0:
+            raise ValueError(f"random_init_range={self.random_init_range:g} must be in (0, 1]: a fraction of each "
+                             "joint's range")
         step_count(self.n_steps * self.control_dt, self.physics_dt, "n_steps * control_dt", "physics_dt")
         n = self.control_dt / self.physics_dt
         if abs(n - round(n)) > 1e-9:

@@ -11,12 +11,12 @@ import torch as th
 import yaml
 
 from conftest import ROOT, repo_params, with_
+from selfconf.chapters.ch09 import ablation_report as A
 from selfconf.config import ConfigError, ch9_variant, load_params, parse_params
 from selfconf.envs import collision_avoidance as ca
 from selfconf.envs.actions import action_bound
-from selfconf.report import ablation_ch9 as A
-from selfconf.robots import comau_smart3 as robot
 from selfconf.rl import NAF
+from selfconf.robots import comau_smart3 as robot
 
 VMAX = robot.velocity_limits()
 
@@ -220,8 +220,8 @@ def _smoke_params(tmp_path):
 def test_a_variant_trains_as_one_population_and_resumes_to_identical_bytes(tmp_path):
     import filecmp
 
-    from selfconf.rl.ablation import run_paths, runs, train_variant
-    from selfconf.rl.avoidance import run_spec
+    from selfconf.chapters.ch09.ablation import run_paths, runs, train_variant
+    from selfconf.chapters.ch09.specs import run_spec
     from selfconf.rl.training import BUFFER, EPISODES, MODEL, WEIGHTS
 
     ref, cut = _smoke_params(tmp_path / "ref"), _smoke_params(tmp_path / "cut")
@@ -238,7 +238,7 @@ def test_a_variant_trains_as_one_population_and_resumes_to_identical_bytes(tmp_p
         for rel in (MODEL, BUFFER):
             assert filecmp.cmp(a.models / rel, b.models / rel, shallow=False), (case, seed, rel)
     # each member's weights load as an ordinary Chapter 9 run of its case
-    from selfconf.rl.ablation import variant_cfg
+    from selfconf.chapters.ch09.ablation import variant_cfg
 
     model = run_spec(variant_cfg(ref, "bound_height"), run_paths(ref, "bound_height", "case4", 1)).load()
     assert model.n_members == 1

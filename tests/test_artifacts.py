@@ -150,7 +150,7 @@ def test_a_recorded_buffer_with_changed_bytes_is_refused_against_dvc_lock(tmp_pa
     import shutil
 
     from selfconf.artifacts import read_replay_buffer, recorded_md5
-    from selfconf.rl.transfer import read_buffer
+    from selfconf.chapters.ch10.transfer import read_buffer
 
     model, d = saved_naf
     proj = tmp_path / "proj"

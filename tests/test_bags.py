@@ -1,4 +1,4 @@
-"""Operator trajectories as ROS 2 bags (selfconf.teleop.bags, Secs 12.3 and 12.5.1)."""
+"""Operator trajectories as ROS 2 bags (selfconf.chapters.ch12.bags, Secs 12.3 and 12.5.1)."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 
 from conftest import repo_params
 from selfconf.bagio import typestore
-from selfconf.teleop import bags
-from selfconf.teleop import operator as op
+from selfconf.chapters.ch12 import bags
+from selfconf.chapters.ch12 import operator as op
 
 P = repo_params()
 

@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 
 from conftest import repo_params, with_
+from selfconf.chapters.ch12 import specs as T
+from selfconf.chapters.ch12.operator import generate_trajectory
 from selfconf.io import read_json
 from selfconf.rl import runs
 from selfconf.rl.training import EPISODES, WEIGHTS
 from selfconf.robots import ur5
-from selfconf.teleop import training as T
-from selfconf.teleop.operator import generate_trajectory
 
 P = repo_params()
 
@@ -84,9 +84,9 @@ def test_test_policy_batches_and_keeps_reference_order(recordings):
 def test_mpc_closed_loop_on_the_simulated_ur5_never_collides():
     """The MPC of Sec 12.4 in the MuJoCo scene (not its own single-integrator model) on a reference
     through the box: the robot goes around it, and the runs report the indices as for DRL."""
+    from selfconf.chapters.ch12.experiments import make_mpc, mpc_runs
+    from selfconf.chapters.ch12.operator import crosses_obstacle
     from selfconf.config import Params, load_params
-    from selfconf.teleop.experiments import make_mpc, mpc_runs
-    from selfconf.teleop.operator import crosses_obstacle
 
     base = load_params()
     p = Params.model_validate({**base.model_dump(), "ch12": CFG.model_dump()})

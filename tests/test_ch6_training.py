@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from conftest import merge, smoke_params_dict
+from selfconf.chapters.ch06 import specs as S
 from selfconf.config import parse_params
 from selfconf.rl import runs
-from selfconf.rl import switching as S
 from selfconf.rl.training import EPISODES, WEIGHTS, read_episodes
 
 

@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 
 from conftest import merge, smoke_params_dict
+from selfconf.chapters.ch09.evaluation import naf_properties, rollouts, scene_seeds
+from selfconf.chapters.ch09.specs import make_gym, run_spec
 from selfconf.cli import inspect, main as cli_main
 from selfconf.config import parse_params
 from selfconf.envs.reward import reward
 from selfconf.report.stats import stratified_bootstrap_ci, summarise
-from selfconf.rl.evaluation import naf_properties, rollouts, scene_seeds
 from selfconf.rl import runs
-from selfconf.rl.avoidance import make_gym, run_spec
 from selfconf.rl.training import (CHECKPOINTS, EPISODES, WEIGHTS, EpisodeSeeding, RunPaths, episode_seed, load_weights,
                                   make_naf, read_episodes, save_weights)
 
@@ -192,7 +192,7 @@ def test_bootstrap_interval():
 def test_runs_train_as_their_case_population_once(tmp_path):
     """Two seeds of a case: the first stage trains both, the second copies its run; the same bytes
     whichever runs first; a population of one is runs.train()'s single run."""
-    from selfconf.rl.population import COMPLETE, train_ch9_member
+    from selfconf.chapters.ch09.population import COMPLETE, train_ch9_member
 
     cfg = _cfg(episodes=2, seeds=[0, 1])
     a = train_ch9_member(cfg, "case1", 1, tmp_path / "a", progress=False)
@@ -233,8 +233,9 @@ def test_every_chapters_run_spec_trains_through_the_one_runner(tmp_path):
     """The specs of Chapters 6, 11 and 13 (Chapter 9's above, 10's and 12's in their own tests):
     one short training each through runs.train, resumable, its weights loadable by spec.load
     with the greedy policy acting on the spec's own environment."""
-    from selfconf.planning.scenarios import case_c_spec
-    from selfconf.rl import switching, vt6
+    from selfconf.chapters.ch06 import specs as switching
+    from selfconf.chapters.ch11.scenarios import case_c_spec
+    from selfconf.chapters.ch13 import specs as vt6
 
     p = parse_params(merge(smoke_params_dict(), {"data_dir": str(tmp_path), "ch6": {"episodes": 1},
                                                  "ch9": {"episodes": 1}, "ch13": {"episodes": 1}}))

@@ -93,6 +93,30 @@ def test_random_init_samples_within_the_joint_ranges():
     assert np.all(span > 0.8)  # covers each range, not a neighbourhood of home
 
 
+def test_random_init_range_is_a_fraction_of_each_joints_range_around_home():
+    """EnvCfg.random_init_range (D9.16): q0 uniform over f of each joint's range around home; at 1
+    the whole range with the very same draws; outside (0, 1] an error naming the key."""
+    lim, home = robot.joint_limits(), robot.home_qpos()
+    task = with_(P.ch9.cases["case2"], random_init=True)
+
+    def starts(f, seed=5, n=100):
+        env = ca.make_env(task, SCENE, with_(ENV, random_init_range=f), REWARD, seed)
+        return np.array([env.reset().observation["q"] for _ in range(n)])
+
+    whole = starts(1.0)
+    for f in (0.25, 0.5):
+        qs = starts(f)
+        lo, hi = home + f * (lim[:, 0] - home), home + f * (lim[:, 1] - home)
+        assert np.all(qs >= lo - 1e-12) and np.all(qs <= hi + 1e-12)
+        assert np.all(np.ptp(qs, axis=0) > 0.8 * (hi - lo))  # covers the fraction
+        np.testing.assert_allclose(qs - home, f * (whole - home), rtol=0, atol=1e-12)  # the same draws, scaled
+    env = ca.make_env(task, SCENE, ENV, REWARD, 5)
+    assert ENV.random_init_range == 1.0
+    np.testing.assert_array_equal(whole, np.array([env.reset().observation["q"] for _ in range(100)]))
+    with pytest.raises(ValueError, match="random_init_range"):
+        with_(P.ch9.env, random_init_range=1.5)
+
+
 def test_d_obstacle_matches_capsule_sphere_geometry():
     env = _case("case4", 2, random_init=True)
     ph = env.physics

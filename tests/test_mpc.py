@@ -10,6 +10,7 @@ import pytest
 from conftest import repo_params, with_
 from selfconf.mpc.teleop_mpc import (ReferencePredictor, TeleopMPC, casadi_fk, ellipsoid,
                                      inflated_semi_axes, sphere_centres)
+from selfconf.envs.reward import quadratic_reward
 from selfconf.robots import ur5
 
 P = repo_params()
@@ -50,6 +51,19 @@ def _margins(q):
     off_base = np.array([s[0] != 0 for s in SPHERES])
     table = (S[:, 2] - r - SCENE.table_z)[off_base]
     return ell, table
+
+
+def test_the_objective_is_minus_the_sum_of_r_hat_of_12_3():
+    """The Gauss-Newton residuals spell r̂ (12.3) as squares, sqrt(c1) (k(q) - p*) and sqrt(2 c2) u:
+    half their squared norm must be -sum_k r̂_k, r̂ from its one home (envs.reward.quadratic_reward)."""
+    mpc = TeleopMPC(P.ch12.mpc, P.ch12.reward, SCENE, DT, bound=BOUND)
+    rng = np.random.default_rng(3)
+    Q, U = _random_q(rng, mpc.N), rng.uniform(-1.0, 1.0, size=(mpc.N, 6))
+    pref = rng.uniform(-0.6, 0.6, size=(3, mpc.N))  # column k: p* of q_{k+1} = Q[k]
+    cost = float(mpc._cost(mpc._pack(Q, U), pref))
+    d = np.linalg.norm(np.array([ur5.forward_kinematics(q) for q in Q]) - pref.T, axis=1)
+    assert cost == pytest.approx(-np.sum(quadratic_reward(d, U, P.ch12.reward)), rel=1e-10)
+    assert cost > 0
 
 
 # ------------------------------------------------------------------------------------------ geometry

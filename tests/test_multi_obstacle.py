@@ -6,11 +6,11 @@ import mujoco
 import numpy as np
 import pytest
 
+from selfconf.chapters.ch11 import scenarios as S
 from selfconf.config import load_params
 from selfconf.envs import collision_avoidance as ca
 from selfconf.envs import multi_obstacle as mo
 from selfconf.planning import apf as apf_mod
-from selfconf.planning import scenarios as S
 from selfconf.robots import comau_smart3 as robot
 
 P = load_params()

@@ -1,4 +1,4 @@
-"""The generated operator data of Chapter 12 (selfconf.teleop.operator, Sec 12.3)."""
+"""The generated operator data of Chapter 12 (selfconf.chapters.ch12.operator, Sec 12.3)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import pytest
 from scipy import signal
 
 from conftest import repo_params, with_
-from selfconf.teleop import operator as op
+from selfconf.chapters.ch12 import operator as op
 
 P = repo_params()
 

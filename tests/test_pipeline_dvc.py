@@ -161,8 +161,8 @@ def test_smoke_report_judges_chapter_12(smoke_repo):
     assert "### Table 12.3" in text and "DRL real-time" in text
     for number in ("12_3", "12_4", "12_5", "12_6", "12_7"):
         assert (smoke_repo / "figures" / f"fig_{number}.png").stat().st_size > 1000, number
+    from selfconf.chapters.ch12.bags import read_set
     from selfconf.config import load_params
-    from selfconf.teleop.bags import read_set
 
     p = load_params(smoke_repo / "params.yaml").ch12
     data = smoke_repo / "data" / "ch12"
@@ -181,8 +181,8 @@ def test_smoke_report_judges_chapter_11(smoke_repo):
         assert (smoke_repo / "figures" / f"fig_{number}.png").stat().st_size > 1000, number
     import numpy as np
 
+    from selfconf.chapters.ch11.protocol import load_results
     from selfconf.config import load_params
-    from selfconf.planning.protocol import load_results
 
     for shard in (0, 1):  # one repetition per shard, run as separate ch11_eval members
         with np.load(smoke_repo / "data" / "ch11" / "eval" / "C_hybrid" / f"shard{shard}.npz") as z:

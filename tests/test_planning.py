@@ -9,8 +9,10 @@ import numpy as np
 import pytest
 
 from conftest import repo_params, with_
+from selfconf.chapters.ch11 import protocol
+from selfconf.chapters.ch11 import study
 from selfconf.config import load_params
-from selfconf.planning import hybrid, protocol, sbl, study
+from selfconf.planning import hybrid, sbl
 from selfconf.planning.kinematics import KinematicModel
 from selfconf.robots import comau_smart3 as robot
 
@@ -202,7 +204,7 @@ def _protocol_params(tmp_path, n_reps: int, shards) -> object:
     """P on a 1 x 2 grid of 30-step episodes, data_dir in tmp_path with the shipped scenario-A policy."""
     import shutil
 
-    from selfconf.planning.scenarios import run_paths
+    from selfconf.chapters.ch11.scenarios import run_paths
     from selfconf.rl.training import WEIGHTS
 
     short = P.model_copy(update={
@@ -249,7 +251,7 @@ def test_protocol_shards_cover_every_repetition_once_and_errors_name_the_member(
 def test_start_probe_pairs_both_starts_on_the_protocols_scenes(tmp_path):
     """The start probe (D11.4): every target_every-th grid target, repetition 0's scenes, the
     random start exactly the protocol's own episodes, the home start the same scenes from home."""
-    from selfconf.report.summary_ch11 import start_metrics
+    from selfconf.chapters.ch11.summary import start_metrics
 
     p = _protocol_params(tmp_path, 1, [0])
     p = p.model_copy(update={"ch11": p.ch11.model_copy(update={"start_probe": with_(p.ch11.start_probe, target_every=1)})})

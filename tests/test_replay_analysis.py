@@ -1,11 +1,11 @@
-"""Fidelity of the Chapter 13 replay: delay and tracking error (selfconf.replay.analysis, Sec 13.2.2)."""
+"""Fidelity of the Chapter 13 replay: delay and tracking error (selfconf.chapters.ch13.analysis, Sec 13.2.2)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from selfconf.replay.analysis import estimate_delay, fidelity, tracking_error, uniform
+from selfconf.chapters.ch13.analysis import estimate_delay, fidelity, tracking_error, uniform
 from selfconf.replay.bags import Stream, read_points, write_run_bag
 
 

@@ -7,8 +7,10 @@ import time
 import numpy as np
 import pytest
 
+from selfconf.chapters.ch13 import analysis
+from selfconf.chapters.ch13 import bridge
 from selfconf.config import load_params
-from selfconf.replay import analysis, bags, bridge, spel
+from selfconf.replay import bags, spel
 from selfconf.replay.client import Client
 from selfconf.replay.server import ServerThread
 from selfconf.robots import epson_vt6
@@ -136,7 +138,7 @@ def test_summary_takes_a_users_ros1_recording_of_the_real_robot(tmp_path, scheme
     from rosbags.rosbag1 import Writer as Writer1
     from rosbags.typesys import Stores, get_typestore
 
-    from selfconf.report import summary_ch13
+    from selfconf.chapters.ch13 import summary as summary_ch13
 
     p = _params(n_steps=40).model_copy(update={"data_dir": str(tmp_path)})
     rec = _replay(p)

@@ -9,10 +9,11 @@ import pytest
 import yaml
 
 from conftest import repo_params, with_
+from selfconf import thesis_tables
+from selfconf.chapters.ch05 import verdicts as verdicts_ch5
 from selfconf.config import ReportCfg, load_params
 from selfconf.io import write_json
-from selfconf.report import thesis_tables, verdicts_ch5
-from selfconf.report.claims import VERDICTS, Metrics, evaluate, load_evaluators
+from selfconf.report.claims import VERDICTS, Metrics, evaluate
 
 P = repo_params()
 
@@ -98,7 +99,6 @@ def metrics_dir(tmp_path: Path, **files: dict) -> Metrics:
 
 
 def verdict(claim_id: str, specs, tmp_path, **files) -> str:
-    load_evaluators()
     return evaluate(specs[claim_id], metrics_dir(tmp_path, **files)).verdict
 
 
@@ -143,7 +143,6 @@ def test_verdict_counts_add_up(cfg, claims, tmp_path):
 
 
 def test_no_evaluator_or_missing_metrics_is_not_yet_run(cfg, specs, tmp_path):
-    load_evaluators()
     empty = metrics_dir(tmp_path)
     assert evaluate({"id": "X.none", "claim": "no evaluator"}, empty).verdict == "not yet run"
     assert evaluate(specs["C5.4"], empty).verdict == "not yet run"

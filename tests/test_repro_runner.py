@@ -226,3 +226,38 @@ def test_finished_members_are_recorded_several_per_dvc_call():
     bad = Recorder(lambda batch: 1, tries=2, wait_s=0)
     bad.add("x")
     assert bad.failed == ["x"] and bad.calls == 2
+
+
+def test_verify_tells_float_drift_from_a_change_in_substance():
+    """`make verify`'s account of a differing output: only floats moved (by how much, relative to
+    each array's magnitude and absolute), or something else changed (a key, a shape, a count)."""
+    import io
+
+    import numpy as np
+
+    sys.path.insert(0, str(ROOT / "pipeline"))
+    from repro import numeric_difference
+
+    def js(d):
+        return json.dumps(d).encode()
+
+    base = {"collisions": [0, 2], "reward": [-8964.065502, -100.0], "rms": 0.22197, "name": "case1"}
+    drift = {**base, "reward": [-8964.065592, -100.0]}
+    rel, ab = numeric_difference(js(base), js(drift), ".json")
+    assert ab == pytest.approx(9.0e-5, rel=1e-6) and rel == pytest.approx(9.0e-5 / 8964.065592, rel=1e-6)
+    assert numeric_difference(js(base), js(base), ".json") == (0.0, 0.0)
+    for changed in ({**base, "collisions": [0, 3]}, {**base, "name": "case2"}, {**base, "extra": 1.0},
+                    {**base, "reward": [-8964.065502]}, {**base, "collisions": [0.0, 2.0]}):
+        assert numeric_difference(js(base), js(changed), ".json") is None, changed
+
+    def npz(**arrays):
+        buf = io.BytesIO()
+        np.savez(buf, **arrays)
+        return buf.getvalue()
+
+    a = npz(x=np.array([1.0, 2.0], np.float32), hits=np.array([1, 0]))
+    rel, ab = numeric_difference(a, npz(x=np.array([1.0, 2.0 + 2e-6], np.float32), hits=np.array([1, 0])), ".npz")
+    assert 0.0 < rel < 2e-6 and 0.0 < ab < 3e-6
+    assert numeric_difference(a, npz(x=np.array([1.0, 2.0], np.float32), hits=np.array([1, 1])), ".npz") is None
+    assert numeric_difference(a, npz(x=np.array([1.0, 2.0, 3.0], np.float32), hits=np.array([1, 0])), ".npz") is None
+    assert numeric_difference(b"a", b"b", ".txt") is None

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from selfconf.control.smc_example import boundary_layer, decay_rate, simulate_relay_smc
+from selfconf.chapters.ch05.smc_example import boundary_layer, decay_rate, simulate_relay_smc
 
 DEFAULT = dict(K=1.0, x0=(1.0, 0.0), dt=1e-4, t_end=10.0)  # ch5.smc of params.yaml
 

@@ -78,7 +78,7 @@ def test_byte_identical_reruns(stage_outputs):
 
 
 def test_verdicts_from_stage_metrics(stage_outputs):
-    from selfconf.report import verdicts_ch2  # noqa: F401  (registers the evaluators)
+    from selfconf.chapters.ch02 import verdicts as verdicts_ch2  # noqa: F401  (registers the evaluators)
     from selfconf.report.claims import Metrics, evaluate
 
     tmp, _ = stage_outputs
@@ -95,8 +95,8 @@ def test_verdicts_from_stage_metrics(stage_outputs):
 
 
 def test_c2_verdict_follows_numbers(stage_outputs, tmp_path):
+    from selfconf.chapters.ch02 import verdicts as verdicts_ch2  # noqa: F401
     from selfconf.io import write_json
-    from selfconf.report import verdicts_ch2  # noqa: F401
     from selfconf.report.claims import Metrics, evaluate
 
     tmp, _ = stage_outputs

@@ -23,7 +23,7 @@ def test_every_stage_of_the_repository_lists_the_code_it_runs():
               "selfconf/__init__.py", "pipeline/_run_args.py"):
         assert f in code, f
     assert all(f in stage_deps.code_of("pipeline/report.py") for f in
-               (str(p.relative_to(ROOT)) for p in (ROOT / "selfconf/report").glob("verdicts_*.py")))
+               (str(p.relative_to(ROOT)) for p in (ROOT / "selfconf/chapters").glob("ch*/verdicts.py")))
 
 
 def _project(tmp_path: Path) -> Path:

@@ -27,9 +27,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from selfconf.chapters.ch05.experiments import run_case, sliding_band
 from selfconf.config import deg2rad, load_params
 from selfconf.control.cases import CaseSetup, comau_example, vga_case
-from selfconf.control.experiments import run_case, sliding_band
 from selfconf.control.switched import Reference, simulate
 from selfconf.robots.planar import comau_planar
 

@@ -13,8 +13,8 @@ from conftest import repo_params, with_
 from selfconf.config import load_params
 from selfconf.envs import reward as reward_mod
 from selfconf.envs import teleoperation as tel
+from selfconf.envs.reward import quadratic_reward, tracking_reward
 from selfconf.robots import ur5
-from selfconf.teleop.rewards import quadratic_reward, tracking_reward
 
 P = repo_params()
 

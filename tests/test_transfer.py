@@ -10,10 +10,10 @@ import pytest
 import torch
 
 from conftest import merge, smoke_params_dict
+from selfconf.chapters.ch09.specs import make_gym, run_spec
+from selfconf.chapters.ch10 import transfer as T
 from selfconf.config import parse_params
 from selfconf.rl import runs
-from selfconf.rl import transfer as T
-from selfconf.rl.avoidance import make_gym, run_spec
 from selfconf.rl.training import BUFFER, WEIGHTS, RunPaths, make_naf, policy_state
 
 
@@ -82,7 +82,7 @@ def test_transfer_training_through_the_shared_loop(source, tmp_path):
 def test_shape_mismatch_names_both_shapes(source, tmp_path):
     cfg, paths = source
     p = parse_params(merge(smoke_params_dict(), {"data_dir": str(tmp_path)}))
-    from selfconf.rl import switching as S
+    from selfconf.chapters.ch06 import specs as S
 
     sw_model = make_naf(p.ch6.naf, S.make_gym(p, 0.0, 0), 0)
     with pytest.raises(ValueError, match=r"observation shape \(22,\) does not match the target task's \(15,\)"):

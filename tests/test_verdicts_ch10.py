@@ -8,15 +8,14 @@ import pytest
 import yaml
 
 from conftest import ROOT
+from selfconf.chapters.ch10 import verdicts as verdicts_ch10
 from selfconf.io import write_json
-from selfconf.report import verdicts_ch10
-from selfconf.report.claims import Metrics, evaluate, load_evaluators
-from selfconf.report.summary_ch10 import delta_pct, table_10_1_metrics, window_means
+from selfconf.report.claims import Metrics, evaluate
+from selfconf import thesis_tables  # noqa: F401  (importing it registers every chapter's evaluators)
+from selfconf.chapters.ch10.summary import delta_pct, table_10_1_metrics, window_means
 
 SPECS = {c["id"]: c for c in yaml.safe_load((ROOT / "data/reference/claims.yaml").read_text())["part_III_collision_avoidance"]}
 THESIS = yaml.safe_load((ROOT / "data/reference/thesis_values.yaml").read_text())["table_10_1"]
-
-load_evaluators()
 
 
 def test_delta_is_positive_for_an_improvement():

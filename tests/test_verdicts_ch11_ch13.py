@@ -7,16 +7,15 @@ import pytest
 import yaml
 
 from conftest import ROOT
+from selfconf.chapters.ch11.protocol import RESULT_KEYS
 from selfconf.io import write_json
-from selfconf.planning.protocol import RESULT_KEYS
-from selfconf.report.claims import Metrics, evaluate, load_evaluators
-from selfconf.report.summary_ch11 import apf_metrics, scenario_metrics, weld_metrics
-from selfconf.report.summary_ch13 import train_metrics
+from selfconf.report.claims import Metrics, evaluate
+from selfconf import thesis_tables  # noqa: F401  (importing it registers every chapter's evaluators)
+from selfconf.chapters.ch11.summary import apf_metrics, scenario_metrics, weld_metrics
+from selfconf.chapters.ch13.summary import train_metrics
 
 SPECS = {c["id"]: c for part in yaml.safe_load((ROOT / "data/reference/claims.yaml").read_text()).values()
          if isinstance(part, list) for c in part}
-
-load_evaluators()
 
 
 def _runs(e2e: dict, hybrid: dict, reps=3, targets=8, seed=0):

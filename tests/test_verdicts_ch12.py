@@ -9,16 +9,15 @@ import pytest
 import yaml
 
 from conftest import ROOT
+from selfconf.chapters.ch12 import verdicts as verdicts_ch12
 from selfconf.io import write_json
-from selfconf.report import verdicts_ch12
-from selfconf.report.claims import Metrics, evaluate, load_evaluators
-from selfconf.report.summary_ch12 import mean_std, set_metrics, train_metrics
+from selfconf.report.claims import Metrics, evaluate
+from selfconf import thesis_tables  # noqa: F401  (importing it registers every chapter's evaluators)
+from selfconf.chapters.ch12.summary import mean_std, set_metrics, train_metrics
 
 SPECS = {c["id"]: c for part in yaml.safe_load((ROOT / "data/reference/claims.yaml").read_text()).values()
          if isinstance(part, list) for c in part}
 THESIS = yaml.safe_load((ROOT / "data/reference/thesis_values.yaml").read_text())
-
-load_evaluators()
 
 
 def _result(live, drl, mpc, collisions=(0, 0)):

@@ -7,16 +7,15 @@ import pytest
 import yaml
 
 from conftest import ROOT, repo_params
+from selfconf.chapters.ch06 import verdicts as verdicts_ch6
 from selfconf.io import write_json
-from selfconf.report import verdicts_ch6
-from selfconf.report.claims import Metrics, evaluate, load_evaluators
-from selfconf.report.summary_ch6 import learn_metrics, trend
+from selfconf.report.claims import Metrics, evaluate
+from selfconf import thesis_tables  # noqa: F401  (importing it registers every chapter's evaluators)
+from selfconf.chapters.ch06.summary import learn_metrics, trend
 
 P = repo_params()
 
 SPECS = {c["id"]: c for c in yaml.safe_load((ROOT / "data/reference/claims.yaml").read_text())["part_II_motion_control"]}
-
-load_evaluators()
 
 
 def _s(mean, half=0.05):
@@ -98,8 +97,8 @@ def test_results_table_lists_every_cost():
 
 
 def test_break_even_cost_and_its_scale_sensitivity():
+    from selfconf.chapters.ch06.summary import break_even_costs
     from selfconf.config import SwitchingRewardCfg
-    from selfconf.report.summary_ch6 import break_even_costs
 
     terms = {"decentralized": {"r_tau": 0.35, "r_e": 0.004, "r_ed": 0.019, "r_edd": 0.32},
              "centralized": {"r_tau": 0.35, "r_e": 0.012, "r_ed": 0.019, "r_edd": 0.02}}

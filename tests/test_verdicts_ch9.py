@@ -8,15 +8,14 @@ from pathlib import Path
 import pytest
 import yaml
 
+from selfconf.chapters.ch09 import verdicts as verdicts_ch9
 from selfconf.io import write_json
-from selfconf.report import verdicts_ch9
-from selfconf.report.claims import Metrics, evaluate, load_evaluators
+from selfconf.report.claims import Metrics, evaluate
+from selfconf import thesis_tables  # noqa: F401  (importing it registers every chapter's evaluators)
 
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = {c["id"]: c for c in yaml.safe_load((ROOT / "data/reference/claims.yaml").read_text())["part_III_collision_avoidance"]}
 THESIS = yaml.safe_load((ROOT / "data/reference/thesis_values.yaml").read_text())
-
-load_evaluators()
 
 
 def _s(mean, spread=0.1):

@@ -202,6 +202,11 @@
   thesis: "Learning rate eta = 0.001 'for stochastic gradient descent'; whether it is constant is not said. The loss 'steers towards zero towards the end of the exploration phase'."
   choice: "ch9.naf.learning_rate_final: eta falls linearly from 1e-3 at the first update to 1e-5 at the last (SB3 schedule of the remaining progress). With a constant 1e-3 the TD loss grows 50-250x once the exploration noise is below a few per cent and the policy collapses late (ch9_ablation: bound_height against bound_height_lrdecay); the decaying rate keeps the loss flat and the late policy avoiding. null restores a constant eta. Chapter 12's UR5 agent takes the same decay (ch12.naf.learning_rate_final), Chapter 13's VT6 agent ch9.naf itself."
   params: [ch9.naf.learning_rate_final, ch12.naf.learning_rate_final]
+- id: D9.16
+  topic: The range of the random initial configuration (Sec 9.5; the protocol of Sec 11.4)
+  thesis: "'The initial joint position q_i0 is initialized by sampling with a uniform distribution over each joint's motion range'; the same section calls it 'a randomly perturbed' configuration. Sec 11.4 tests 'with random initial robot configuration'."
+  choice: "ch9.env.random_init_range: 1.0, the whole range of each joint (the first sentence), for the random-init cases of Chapter 9 and the protocol of Chapter 11. A value below 1 draws from that fraction of each joint's range around home (a perturbed home): the second reading, not run at thesis scale yet."
+  params: [ch9.env.random_init_range]
 - id: D10.1
   topic: Transfer learning setup (Sec 10.1)
   thesis: "Model transfer loads the learned Q parameters (Algorithm 2, line 1); experience transfer initialises the replay buffer with the previous training's quadruplets (line 3); one training per variant."
@@ -230,7 +235,7 @@
 - id: D12.2
   topic: Operator data (Sec 12.3)
   thesis: "447,500 points recorded from a 7-DOF human arm tracker: left-right movements of the hand at varying height, 5 s idle before each segment; p* in [-0.57, 0.53] x [-0.15, 0.60] x [-0.23, 0.72] m; every trajectory would collide if followed perfectly."
-  choice: "Generated (selfconf/teleop/operator.py): minimum-jerk left-right sweeps with random duration, height and depth, small dwells, band-limited 8-12 Hz tremor, within the thesis' bounds and the UR5's reach; low sweeps pass through the box, so every test trajectory and every training window crosses an obstacle. Stored as ROS 2 bags (geometry_msgs/PointStamped, 20 Hz); a training episode plays a random segment of the 250 training recordings after a 5 s idle at its first point. Real tracker bags in the same layout replace them."
+  choice: "Generated (selfconf/chapters/ch12/operator.py): minimum-jerk left-right sweeps with random duration, height and depth, small dwells, band-limited 8-12 Hz tremor, within the thesis' bounds and the UR5's reach; low sweeps pass through the box, so every test trajectory and every training window crosses an obstacle. Stored as ROS 2 bags (geometry_msgs/PointStamped, 20 Hz); a training episode plays a random segment of the 250 training recordings after a 5 s idle at its first point. Real tracker bags in the same layout replace them."
   params: [ch12.operator]
 - id: D12.3
   topic: Timing of the streamed reference
@@ -315,7 +320,7 @@
 - id: D13.3
   topic: The bridge and the recordings (Sec 13.2.1)
   thesis: "One thread runs the control algorithm on the virtual robot; another samples the virtual joint configuration and sends it to Epson RC+; real time."
-  choice: "The same two threads (selfconf/replay/bridge.py); one sample per control step (20 Hz); the pipeline runs them in lock step (the emulator's clock advances by 'Wait 0.05' after each sample) so that the replay repeats byte for byte; clock: wall runs both in real time. No link latency is modelled (latency_steps 0). Both sides are ROS 2 bags (sensor_msgs/JointState; the virtual end effector, target and obstacle as geometry_msgs/PointStamped); virtual joint angles within 1 deg outside Table 13.1 (MuJoCo's soft limits) are clipped before streaming."
+  choice: "The same two threads (selfconf/chapters/ch13/bridge.py); one sample per control step (20 Hz); the pipeline runs them in lock step (the emulator's clock advances by 'Wait 0.05' after each sample) so that the replay repeats byte for byte; clock: wall runs both in real time. No link latency is modelled (latency_steps 0). Both sides are ROS 2 bags (sensor_msgs/JointState; the virtual end effector, target and obstacle as geometry_msgs/PointStamped); virtual joint angles within 1 deg outside Table 13.1 (MuJoCo's soft limits) are clipped before streaming."
   params: [ch13.bridge, ch13.replay]
 - id: D13.4
   topic: The spot-welding experiment on the VT6 (Sec 13.2)

@@ -19,7 +19,8 @@
   ``random`` (start uniform on the path with a random direction (ours), then at each control step
   it stops with probability ``p_stop`` for a uniform number of steps in ``stop_steps``, or else
   reverses with probability ``p_reverse``; it bounces at the path ends in both modes);
-  ``random_init``: q0 uniform over each joint's range (otherwise q0 = home, q = 0). qdot0 = 0.
+  ``random_init``: q0 uniform over ``EnvCfg.random_init_range`` of each joint's range around home
+  (the whole range at 1; otherwise q0 = home, q = 0). qdot0 = 0.
 * Chapter 10's cases (Sec 10.2): Case 5, a ``conveyor`` target (uniform start on the line, then
   ``target_speed`` = 0.15 m/s along it, reflected at its ends; direction drawn at random, ours)
   with the random 1-D obstacle; Cases 6 and 7, a random target with the obstacle moving in an
@@ -222,7 +223,7 @@ class CollisionAvoidance(SeededTask):
         if self._conveyor:
             self._target_dir = 1.0 if self._random.random() < 0.5 else -1.0
         if self.cfg.random_init:
-            q0 = self._random.uniform(self._q_lo, self._q_hi)
+            q0 = self._random.uniform(*self.init_range())
         else:
             q0 = robot.home_qpos()
         if self._region_obstacle:
@@ -248,6 +249,18 @@ class CollisionAvoidance(SeededTask):
         self._action[:] = 0.0
         self._reward = 0.0
         self.last_info = {}
+
+    def init_range(self) -> tuple[np.ndarray, np.ndarray]:
+        """Where ``random_init`` draws q0: ``EnvCfg.random_init_range`` of each joint's range around
+        home (the whole range at 1, exactly)."""
+        keep, home = 1.0 - self.env.random_init_range, robot.home_qpos()
+        return self._q_lo + keep * (home - self._q_lo), self._q_hi + keep * (home - self._q_hi)
+
+    def place_target(self, physics, target) -> None:
+        """Move this episode's target to ``target`` after a reset (the reset's own draw is discarded);
+        a conveyor target moves on from there."""
+        self._target_pos[:] = target
+        physics.set_target_position(self._target_pos)
 
     def _check_action(self, a: np.ndarray) -> None:
         if a.shape != self._v_max.shape:

@@ -13,7 +13,7 @@
 * Reward (9.6) with Table 12.1's weights (:func:`selfconf.envs.reward.reward`); d_O is the minimum
   distance between the robot's capsules and the two obstacles, the box and the table
   (``mujoco.mj_geomDistance``); a collision is d_O <= 0. ``last_info`` adds the per-step terms of
-  R_n (12.2) and R̂_n (12.6) (:mod:`selfconf.teleop.rewards`).
+  R_n (12.2) and R̂_n (12.6) (:mod:`selfconf.envs.reward`).
 * Each control step (50 ms) runs the velocity loop of Chapter 9 for ``control_dt / physics_dt``
   physics steps (200 Hz, Sec 12.2.1). The robot starts at home at rest every episode.
 """
@@ -32,9 +32,9 @@ from selfconf.config import EnvCfg, RewardCfg, TeleopSceneCfg
 from selfconf.envs import collision_avoidance as ca
 from selfconf.envs import reward as reward_mod
 from selfconf.envs.actions import action_bound
+from selfconf.envs.reward import quadratic_reward, tracking_reward
 from selfconf.envs.seeding import SeededTask
 from selfconf.robots import ur5
-from selfconf.teleop.rewards import quadratic_reward, tracking_reward
 
 OBSERVATION_KEYS = ("q", "p_e", "p_target", "p_obstacle")
 OBSERVATION_SIZES = (6, 3, 3, 3)

@@ -5,10 +5,10 @@ RC+ moves the Epson VT6 so that it reproduces it (Sec 13.2.1); the results compa
 paths of the real and the virtual robot (Sec 13.2.2, Figs 13.8-13.9). Its recordings are not
 public. We store one run as one rosbag2 holding every stream of it, e.g. the virtual and the real
 joint states (``sensor_msgs/msg/JointState``) and end-effector positions
-(``geometry_msgs/msg/PointStamped``), so that :mod:`selfconf.replay.analysis` can compare them and a
+(``geometry_msgs/msg/PointStamped``), so that :mod:`selfconf.chapters.ch13.analysis` can compare them and a
 real recording can take the place of ours (ours: topics, frames and layout).
 
-Writing (:func:`write_run_bag`) follows :mod:`selfconf.teleop.bags`: MCAP, rosbag2 version 9,
+Writing (:func:`write_run_bag`) follows :mod:`selfconf.chapters.ch12.bags`: MCAP, rosbag2 version 9,
 the ROS 2 Humble typestore, little-endian CDR, the header stamp equal to the bag stamp, so the
 same streams give byte-identical files. Topics are registered in sorted order and the messages
 of all topics are written merged by stamp (ties in topic order), as a recorder would log them.

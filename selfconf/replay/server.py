@@ -131,7 +131,7 @@ class ReplayServer:
     ``clock="wall"``: the servo loop runs in real time (times ``time_scale``) and ``Wait t`` replies
     after t s. ``clock="external"``: there is no servo loop; emulated time advances only by ``Wait t``
     (t s of servo ticks, then the reply), so a client that streams targets and waits in turn gets
-    the same motion at every run (the lock-step replay of :mod:`selfconf.replay.bridge`).
+    the same motion at every run (the lock-step replay of :mod:`selfconf.chapters.ch13.bridge`).
     """
 
     def __init__(self, host: str = "127.0.0.1", port: int = 0, robot: Robot | None = None,

@@ -160,18 +160,6 @@ def rel_diff(reproduced: float, thesis: float) -> float:
     return (reproduced - thesis) / abs(thesis) if thesis != 0 else float("inf")
 
 
-def load_evaluators() -> None:
-    """Import every chapter's evaluator module so that they register themselves."""
-    import importlib
-    import pkgutil
-
-    import selfconf.report as pkg
-
-    for mod in pkgutil.iter_modules(pkg.__path__):
-        if mod.name.startswith("verdicts_"):
-            importlib.import_module(f"selfconf.report.{mod.name}")
-
-
 def fmt(x: float | None) -> str:
     """Reproduced values: 4 significant digits; ``None`` -> '–'."""
     return "–" if x is None else f"{x:.4g}"

@@ -6,8 +6,8 @@ settings, the budget, where the artifacts live, and ``shaping``: every configura
 environment reads. The resume key is the hash of ``shaping`` together with the NAF settings, the
 seed and the budget, so a resume state is only ever continued under the configuration it was
 saved with. Chapters 6, 9, 10, 11, 12 and 13 build their specs (``run_spec`` in
-:mod:`selfconf.rl.training`, :mod:`selfconf.rl.switching`, :mod:`selfconf.rl.transfer`,
-:mod:`selfconf.planning.scenarios`, :mod:`selfconf.teleop.training`, :mod:`selfconf.rl.vt6`) and
+:mod:`selfconf.rl.training`, :mod:`selfconf.chapters.ch06.specs`, :mod:`selfconf.chapters.ch10.transfer`,
+:mod:`selfconf.chapters.ch11.scenarios`, :mod:`selfconf.chapters.ch12.specs`, :mod:`selfconf.chapters.ch13.specs`) and
 hand them here:
 
 - :func:`train` runs one spec through :func:`selfconf.rl.training.train_population` (one agent);

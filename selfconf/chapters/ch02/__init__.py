@@ -1,0 +1,1 @@
+"""Chapter 2: the trajectory-planning examples (cubic, quintic, trapezoidal velocity profile)."""
