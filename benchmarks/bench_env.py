@@ -35,6 +35,7 @@ if str(ROOT) not in sys.path:
 from selfconf.config import load_params  # noqa: E402
 from selfconf.envs import collision_avoidance as ca  # noqa: E402
 from selfconf.envs import reward as reward_mod  # noqa: E402
+from selfconf.envs.actions import action_bound  # noqa: E402
 from selfconf.envs.gym_adapter import DmControlGym  # noqa: E402
 from selfconf.robots import comau_smart3 as robot  # noqa: E402
 
@@ -62,7 +63,7 @@ def main(argv=None) -> None:
     task = cfg.cases[args.case]
     n_sub = int(round(cfg.env.control_dt / cfg.env.physics_dt))
     rng = np.random.default_rng(0)
-    vmax = robot.velocity_limits()
+    vmax = action_bound(robot.velocity_limits(), cfg.env.action_bound)  # the task refuses actions beyond it
     actions = 0.5 * vmax * rng.uniform(-1.0, 1.0, (args.steps, 6))
     actions32 = actions.astype(np.float32)
 
@@ -110,8 +111,8 @@ def main(argv=None) -> None:
     pieces = {
         "velocity-gain update": _per_call_us(ph.update_velocity_gains),
         f"d_O ({len(robot.COLLISION_GEOMS)} x mj_geomDistance)": _per_call_us(ph.obstacle_distance),
-        "reward (9.6) + terms": _per_call_us(
-            lambda: (reward_mod.reward_terms(0.3, a0, 0.2, cfg.reward), reward_mod.reward(0.3, a0, 0.2, cfg.reward))),
+        "reward terms + (9.6)": _per_call_us(
+            lambda: reward_mod.weighted(*reward_mod.reward_terms(0.3, a0, 0.2, cfg.reward), cfg.reward)),
         "observation (9.4)": _per_call_us(lambda: env.task.get_observation(ph)),
     }
 

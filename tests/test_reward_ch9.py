@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from conftest import repo_params
-from selfconf.envs.reward import huber, obstacle_term, reward, reward_terms
+from selfconf.envs.reward import huber, obstacle_term, reward, reward_terms, weighted
 
 CFG = repo_params().ch9.reward  # Table 9.1
 
@@ -64,3 +64,20 @@ def test_reward_never_positive_and_maximal_on_target_at_rest():
     best = reward(0.0, np.zeros(6), 10.0, CFG)
     assert best == pytest.approx(-60 * (0.2 / 10.2) ** 8)
     assert np.all(r <= best)
+
+
+def test_one_step_of_floats_is_bit_equal_to_the_array_path():
+    """The environment's per-step floats take a scalar path: it must give the array path's bits."""
+    rng = np.random.default_rng(7)
+    d_t = np.concatenate([rng.uniform(0.0, 2.0, 400), [0.0, CFG.delta, np.nextafter(CFG.delta, 0.0), 1e-12]])
+    d_o = np.concatenate([rng.uniform(-0.2, 1.5, 400), [0.0, -0.0, -1e-9, CFG.d_ref]])
+    u = rng.uniform(-1.0, 1.0, (d_t.size, 6))
+    arr_t, arr_a, arr_o = reward_terms(d_t, u, d_o, CFG)
+    arr_r = reward(d_t, u, d_o, CFG)
+    for i in range(d_t.size):
+        x, y = float(d_t[i]), float(d_o[i])
+        assert huber(x, CFG.delta) == huber(d_t, CFG.delta)[i]
+        assert obstacle_term(y, CFG.d_ref, CFG.p) == obstacle_term(d_o, CFG.d_ref, CFG.p)[i]
+        terms = reward_terms(x, u[i], y, CFG)
+        assert terms == (arr_t[i], arr_a[i], arr_o[i])
+        assert reward(x, u[i], y, CFG) == weighted(*terms, CFG) == arr_r[i]

@@ -266,7 +266,7 @@ class CollisionAvoidance(SeededTask):
         if a.shape != self._v_max.shape:
             raise ValueError(f"action must have shape {self._v_max.shape} (joint velocity references "
                              f"of {', '.join(robot.JOINT_NAMES)}), got {a.shape}")
-        if not (np.all(a >= self._v_lo) and np.all(a <= self._v_max)):  # False for NaN too
+        if not ((a >= self._v_lo) & (a <= self._v_max)).all():  # False for NaN too
             for i, (v, hi) in enumerate(zip(a, self._v_max)):
                 if not (-hi <= v <= hi):
                     raise ValueError(
@@ -348,7 +348,7 @@ class CollisionAvoidance(SeededTask):
         d_obstacle = physics.obstacle_distance()
         cfg = self.reward_cfg
         r_t, r_a, r_o = reward_mod.reward_terms(d_target, self._action, d_obstacle, cfg)
-        self._reward = float(reward_mod.reward(d_target, self._action, d_obstacle, cfg))
+        self._reward = float(reward_mod.weighted(r_t, r_a, r_o, cfg))  # (9.6)
         self.last_info = {"d_target": d_target, "d_obstacle": d_obstacle,
                           "collision": bool(d_obstacle <= 0.0), "R_T": float(r_t), "R_A": float(r_a),
                           "R_O": float(r_o), "reward": self._reward}

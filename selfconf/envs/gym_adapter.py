@@ -63,7 +63,7 @@ class DmControlGym(gym.Env):
         return self.dm_env.task
 
     def _flatten(self, observation) -> np.ndarray:
-        out = np.concatenate([np.ravel(observation[k]) for k in self._obs_keys]).astype(np.float32)
+        out = np.concatenate([observation[k].ravel() for k in self._obs_keys]).astype(np.float32)
         return out
 
     def _info(self) -> dict[str, Any]:

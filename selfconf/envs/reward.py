@@ -19,7 +19,14 @@ from selfconf.config import RewardCfg
 
 
 def huber(d, delta: float):
-    """Huber loss (9.7): 1/2 d^2 for |d| < delta, delta (|d| - delta/2) otherwise."""
+    """Huber loss (9.7): 1/2 d^2 for |d| < delta, delta (|d| - delta/2) otherwise.
+
+    A float (one environment step) takes Python arithmetic: the same IEEE operations in the same
+    order as the array path (a test holds the two bit-equal), without numpy's per-call cost.
+    """
+    if isinstance(d, float):
+        d = abs(d)
+        return 0.5 * d * d if d < delta else delta * (d - 0.5 * delta)
     d = np.abs(np.asarray(d, dtype=float))
     return np.where(d < delta, 0.5 * d * d, delta * (d - 0.5 * delta))
 
@@ -27,11 +34,14 @@ def huber(d, delta: float):
 def action_term(u) -> np.ndarray:
     """R_A = ||u||^2 of (9.8) over the last axis (the joints)."""
     u = np.asarray(u, dtype=float)
-    return np.sum(u * u, axis=-1)
+    return np.add.reduce(u * u, axis=-1)  # np.sum's own reduction, without its Python wrapper
 
 
 def obstacle_term(d_obstacle, d_ref: float, p: float):
-    """(d_ref / (d_O + d_ref))^p of (9.9); d_O <= 0 (contact or penetration) gives 1."""
+    """(d_ref / (d_O + d_ref))^p of (9.9); d_O <= 0 (contact or penetration) gives 1 (a float:
+    Python arithmetic, bit-equal to the array path, as :func:`huber`)."""
+    if isinstance(d_obstacle, float):
+        return (d_ref / (max(d_obstacle, 0.0) + d_ref)) ** p
     d = np.maximum(np.asarray(d_obstacle, dtype=float), 0.0)
     return (d_ref / (d + d_ref)) ** p
 
@@ -55,10 +65,14 @@ def reward_terms(d_target, u, d_obstacle, cfg: RewardCfg):
     return r_t, r_a, r_o
 
 
+def weighted(r_t, r_a, r_o, cfg: RewardCfg):
+    """r = -(c1 R_T + c2 R_A + c3 R_O), Eq. (9.6), from the terms of :func:`reward_terms`."""
+    return -(cfg.c1 * r_t + cfg.c2 * r_a + cfg.c3 * r_o)
+
+
 def reward(d_target, u, d_obstacle, cfg: RewardCfg):
     """r = -(c1 R_T + c2 R_A + c3 R_O), Eq. (9.6); always <= 0."""
-    r_t, r_a, r_o = reward_terms(d_target, u, d_obstacle, cfg)
-    return -(cfg.c1 * r_t + cfg.c2 * r_a + cfg.c3 * r_o)
+    return weighted(*reward_terms(d_target, u, d_obstacle, cfg), cfg)
 
 
 def tracking_reward(d_target, u, cfg: RewardCfg):

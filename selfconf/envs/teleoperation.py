@@ -141,7 +141,7 @@ class Teleoperation(SeededTask):
         d_obstacle = physics.obstacle_distance()
         cfg = self.reward_cfg
         r_t, r_a, r_o = reward_mod.reward_terms(d_target, self._action, d_obstacle, cfg)
-        self._reward = float(reward_mod.reward(d_target, self._action, d_obstacle, cfg))
+        self._reward = float(reward_mod.weighted(r_t, r_a, r_o, cfg))  # (9.6)
         self.last_info = {"d_target": d_target, "d_obstacle": d_obstacle, "collision": bool(d_obstacle <= 0.0),
                           "R_T": float(r_t), "R_A": float(r_a), "R_O": float(r_o), "reward": self._reward,
                           "r_n": float(tracking_reward(d_target, self._action, cfg)),

@@ -267,8 +267,7 @@ class NAF(OffPolicyAlgorithm):
     def soft_update(self, tau: float | None = None) -> None:
         """theta_TAR <- tau * theta + (1 - tau) * theta_TAR (Algorithm 2), normaliser statistics copied."""
         tau = self.tau if tau is None else tau
-        for p, tp in zip(self._params, self._target_params, strict=True):
-            tp.lerp_(p, tau)
+        th._foreach_lerp_(self._target_params, self._params, tau)  # one call: lerp_ per tensor, bit for bit
         self.q_net_target.copy_normalizer_from(self.q_net)
 
     def train(self, gradient_steps: int, batch_size: int = 128) -> None:
@@ -294,7 +293,7 @@ class NAF(OffPolicyAlgorithm):
             loss = loss_fn(q, target)
             self.policy.optimizer.zero_grad(set_to_none=True)
             loss.backward()
-            grad_norm = th.nn.utils.clip_grad_norm_(self._params, self.max_grad_norm)
+            grad_norm = self._clip_grads()
             self.policy.optimizer.step()
             if self.log_diagnostics:
                 self._add_diagnostics(v, mu, l_mat, target, grad_norm)
@@ -323,6 +322,15 @@ class NAF(OffPolicyAlgorithm):
         return (t(rb.observations[idx, col]).float(), t(rb.actions[idx, col]).float(),
                 t(rb.next_observations[idx, col]).float(), t(dones[..., None]).float(),
                 t(rb.rewards[idx, col][..., None]).float())
+
+    def _clip_grads(self) -> th.Tensor:
+        """torch's ``clip_grad_norm_(self._params, max_grad_norm)``: the same foreach kernels, so the
+        same bits, without its per-call grouping by device and dtype (a NAF network has one of each).
+        Returns the pre-clip norm."""
+        grads = [p.grad for p in self._params if p.grad is not None]
+        total = th.linalg.vector_norm(th.stack(th._foreach_norm(grads, 2.0)), 2.0)
+        th._foreach_mul_(grads, th.clamp(self.max_grad_norm / (total + 1e-6), max=1.0))
+        return total
 
     def _clip_member_grads(self) -> th.Tensor:
         """Each member's gradient-norm clip at ``max_grad_norm`` (torch's clip_grad_norm_ per member);

@@ -1,0 +1,67 @@
+"""Every benchmark script of ``make bench`` runs end to end at a tiny budget on the repository's
+params.yaml, and prints its ratio against the baseline it measures in the same run.
+
+A params change that breaks a benchmark fails here rather than in ``make bench`` (``bench_env.py``
+drew actions from the joints' speed limits after ``ch9.env.action_bound`` became 1 rad/s, and the
+task refused them). The scripts run in a copy of ``benchmarks/`` so their result files under
+``benchmarks/results/`` are written there, never over the committed ones. Not here:
+``bench_cluster.py`` (the smoke matrix through Ray twice: ``test_cluster`` runs that backend) and
+the pfrl peer of ``bench_naf_peers.py`` (an optional extra).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: script -> (tiny-budget arguments, a line fragment its report must print)
+RUNS = {
+    "bench_ism_core.py": (["--repeat", "1", "--plain-steps", "500"], "ratio compiled / plain"),
+    "bench_env.py": (["--steps", "400", "--repeat", "1"], "ratio to raw"),
+    "bench_switching_env.py": (["--episodes", "1"], "ratio environment / kernel"),
+    "bench_mpc.py": (["--steps", "10"], "ratio MPC / DRL"),
+    "bench_hybrid.py": (["--problems", "2"], "ratio"),
+    "bench_population.py": (["--k", "1", "2", "--steps", "30"], "x K=1"),
+    "bench_transfer_time.py": (["--episodes", "1", "--seeds", "0", "--fill", "500"], "time ratio experience / ex novo"),
+    "bench_naf_pendulum.py": (["--seeds", "0", "--steps", "300"], "env steps / s"),
+    "bench_naf_peers.py": (["--only", "pendulum", "NAF", "TD3", "--pendulum-steps", "300", "--seeds", "0",
+                            "--eval-episodes", "1"], "TD3"),
+}
+
+
+@pytest.fixture(scope="module")
+def tree(tmp_path_factory) -> Path:
+    """benchmarks/ and params.yaml copied, the library and the shipped data linked."""
+    root = tmp_path_factory.mktemp("bench_tree")
+    shutil.copytree(ROOT / "benchmarks", root / "benchmarks", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copy2(ROOT / "params.yaml", root / "params.yaml")
+    for name in ("selfconf", "data"):
+        (root / name).symlink_to(ROOT / name, target_is_directory=True)
+    return root
+
+
+def test_every_make_bench_script_is_covered():
+    make = (ROOT / "Makefile").read_text()
+    listed = {Path(w).name for w in make.split() if w.startswith("benchmarks/bench_")}
+    assert listed - {"bench_cluster.py"} == set(RUNS)
+
+
+@pytest.mark.parametrize("script", sorted(RUNS))
+def test_benchmark_runs_at_a_tiny_budget(tree: Path, script: str):
+    args, expect = RUNS[script]
+    if script == "bench_naf_peers.py":
+        args = [*args, "--out", str(tree / "naf_peers.json")]
+    committed = {p.name: p.read_bytes() for p in (ROOT / "benchmarks" / "results").iterdir()}
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "MUJOCO_GL": "disable", "MPLBACKEND": "Agg"}
+    res = subprocess.run([sys.executable, f"benchmarks/{script}", *args], cwd=tree, env=env,
+                         capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, f"{script} failed:\n{res.stdout[-2000:]}\n{res.stderr[-4000:]}"
+    assert expect in res.stdout, res.stdout[-2000:]
+    assert {p.name: p.read_bytes() for p in (ROOT / "benchmarks" / "results").iterdir()} == committed
