@@ -503,6 +503,13 @@ def _tracked_changes() -> list[str]:
     return [line[3:] for line in out.splitlines()]
 
 
+def compared(paths: list[str]) -> list[str]:
+    """Of ``paths``, what verify compares: not the wall times that trainings and Chapter 12's
+    experiments write beside their outputs (``data/<chapter>/timings/``), which are never hashed
+    and differ on every run."""
+    return [p for p in paths if not (p.startswith("data/") and p.split("/")[2:3] == ["timings"])]
+
+
 def numeric_difference(old: bytes, new: bytes, suffix: str) -> tuple[float, float] | None:
     """How two versions of a JSON or npz output differ: (relative, absolute), the largest
     difference of their floats relative to the largest magnitude of its array (a JSON list of
@@ -646,7 +653,7 @@ def main(argv=None) -> int:
         return 1
     print(f"{args.mode}: {runner.total_runs} run(s) done in {_fmt(time.perf_counter() - t0)}")
     if args.mode == "verify":
-        changed = _tracked_changes()
+        changed = compared(_tracked_changes())
         if changed:
             print(f"verify: {len(changed)} output(s) differ from the commit: {_some(changed, 10)} "
                   "(`git diff` shows how)", file=sys.stderr)

@@ -11,6 +11,7 @@ a bad params.yaml stops the pipeline before any output is written.
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -86,6 +87,20 @@ def test_smoke_pipeline_is_deterministic_and_cached(smoke_repo):
     assert "Running stage" not in third.stdout, third.stdout
     status = _run([sys.executable, "-m", "dvc", "status"], smoke_repo)
     assert "up to date" in status.stdout, status.stdout
+
+
+def test_smoke_verify_rederives_the_committed_results(smoke_repo):
+    """`make verify` on the real stages: the smoke run's outputs committed, Chapter 9's tests and
+    summary (downstream of its trainings, which are kept) and Chapter 2 re-derived, every byte as
+    committed (test_repro_runner shows on a tiny project that a differing output is named)."""
+    git = ["git", "-c", "user.name=smoke", "-c", "user.email=smoke@localhost"]
+    _run([*git, "add", "-A"], smoke_repo)
+    _run([*git, "commit", "-q", "-m", "smoke run"], smoke_repo)
+    verify = [sys.executable, "pipeline/repro.py", "--mode", "verify", "--jobs", "2", "ch2_trajectories", "ch9_summary"]
+    out = _run(verify, smoke_repo)
+    planned = re.findall(r"^\s+\d+\. (\S+)", out.stdout, re.M)
+    assert set(planned) == {"ch2_trajectories", "ch9_eval", "ch9_summary"}, out.stdout
+    assert "byte-identical to the commit" in out.stdout, out.stdout
 
 
 def test_smoke_report_judges_chapter_5(smoke_repo):

@@ -261,3 +261,14 @@ def test_verify_tells_float_drift_from_a_change_in_substance():
     assert numeric_difference(a, npz(x=np.array([1.0, 2.0], np.float32), hits=np.array([1, 1])), ".npz") is None
     assert numeric_difference(a, npz(x=np.array([1.0, 2.0, 3.0], np.float32), hits=np.array([1, 0])), ".npz") is None
     assert numeric_difference(b"a", b"b", ".txt") is None
+
+
+def test_verify_leaves_wall_times_out_of_the_comparison():
+    """Trainings and Chapter 12's experiments write their wall times beside their outputs; they
+    differ on every run, are never hashed, and so are not what verify compares."""
+    sys.path.insert(0, str(ROOT / "pipeline"))
+    from repro import compared
+
+    changed = ["data/ch12/timings/experiments.json", "data/ch9/timings/", "metrics/ch12.json",
+               "data/ch12/eval/drl_s0.json", "dvc.lock", "data/timings.json"]
+    assert compared(changed) == ["metrics/ch12.json", "data/ch12/eval/drl_s0.json", "dvc.lock", "data/timings.json"]
