@@ -1,6 +1,7 @@
 """Population NAF throughput: aggregate env-steps/s of K members trained in one process
 (``NAF(n_members=K)``) against one agent alone, on Chapter 9's Case 4 with the project's network
-and batch, measured in the same run on one core (``--steps`` steps per member after warm-up).
+and batch, measured in the same run on one core (``--steps`` steps per member after warm-up), on the VecEnv
+the pipeline's trainings use.
 
     python benchmarks/bench_population.py [--k 1 4 8] [--steps 2000]
 
@@ -16,16 +17,15 @@ import time
 from pathlib import Path
 
 import torch
-from stable_baselines3.common.vec_env import DummyVecEnv
 
 from selfconf.chapters.ch09.specs import make_gym
 from selfconf.config import load_params
-from selfconf.rl.training import make_naf
+from selfconf.rl.training import MemberVecEnv, make_naf
 
 
 def steps_per_second(cfg, k: int, steps: int) -> float:
     seeds = list(range(k))
-    vec = DummyVecEnv([(lambda s=s: make_gym(cfg, cfg.cases["case4"], s)) for s in seeds])
+    vec = MemberVecEnv([(lambda s=s: make_gym(cfg, cfg.cases["case4"], s)) for s in seeds])
     model = make_naf(cfg.naf, vec, 0, member_seeds=seeds if k > 1 else None)
     warm = cfg.naf.learning_starts + 200
     model.learn(warm * k)  # past the uniform warm-up, into steady learning

@@ -15,8 +15,8 @@ from selfconf.config import parse_params
 from selfconf.envs.reward import reward
 from selfconf.report.stats import stratified_bootstrap_ci, summarise
 from selfconf.rl import runs
-from selfconf.rl.training import (CHECKPOINTS, EPISODES, WEIGHTS, EpisodeSeeding, RunPaths, episode_seed, load_weights,
-                                  make_naf, read_episodes, save_weights)
+from selfconf.rl.training import (CHECKPOINTS, EPISODES, WEIGHTS, EpisodeSeeding, MemberVecEnv, RunPaths, episode_seed,
+                                  load_weights, make_naf, read_episodes, save_weights)
 
 
 def _same_rows(a, b) -> bool:
@@ -107,6 +107,31 @@ def test_episode_seeding_makes_episodes_history_free():
     assert np.array_equal(first[2], b.reset()[0])
     assert not np.array_equal(first[0], first[1])
     assert episode_seed(3, 2) != episode_seed(2, 3)
+
+
+def test_member_vec_env_steps_as_sb3s_dummy_vec_env():
+    # the trainings' VecEnv hands back the environments' own info dicts instead of deep copies;
+    # everything it returns equals SB3's DummyVecEnv's, across the reset that ends each episode
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    cfg = _cfg()
+
+    def envs():
+        return [lambda s=s: EpisodeSeeding(make_gym(cfg, cfg.cases["case4"], s), seed=s) for s in (0, 1)]
+
+    ours, sb3 = MemberVecEnv(envs()), DummyVecEnv(envs())
+    assert np.array_equal(ours.reset(), sb3.reset())
+    actions = np.random.default_rng(0).uniform(-0.5, 0.5, size=(cfg.env.n_steps + 5, 2, 6)).astype(np.float32)
+    ends = 0
+    for a in actions:
+        got, want = ours.step(a), sb3.step(a)
+        for x, y in zip(got[:3], want[:3]):
+            assert np.array_equal(x, y)
+        for gi, wi in zip(got[3], want[3], strict=True):
+            assert gi.keys() == wi.keys()
+            assert all(np.array_equal(gi[k], wi[k]) for k in gi)
+        ends += int(got[2].any())
+    assert ends == 1  # both episodes ended once, at n_steps
 
 
 def test_weights_round_trip_and_clear_errors(trained, tmp_path):

@@ -172,9 +172,59 @@ def test_normalizer_matches_batch_statistics():
     assert th.allclose(net.obs_var, data.float().double().var(0, unbiased=False), rtol=1e-5)
     z = net.normalize(data.float())
     assert th.allclose(z.mean(0), th.zeros(4), atol=1e-4) and (z.abs() <= net.obs_clip).all()
-    assert "obs_mean" in net.state_dict() and "tril_rows" not in net.state_dict()
+    assert "obs_mean" in net.state_dict() and "tril_gather" not in net.state_dict()
     off = _net(normalize_input=False)
     assert th.equal(off.normalize(data.float()), data.float())
+
+
+def test_l_from_entries_places_each_entry_once():
+    # the gather that builds L puts entry j of z's n(n+1)/2 at torch.tril_indices' (row, col) j, and
+    # every upper entry is an exact zero; each entry's gradient is the matrix entry's own
+    net = _net(n=4)
+    z = th.randn(5, net.n_tril, requires_grad=True)
+    l_mat = net.l_from_entries(z)
+    rows, cols = th.tril_indices(4, 4)
+    entries = th.where(rows == cols, th.exp(z.clamp(net.log_l_diag_min, net.log_l_diag_max)),
+                       z.clamp(-net.l_offdiag_max, net.l_offdiag_max))
+    assert th.equal(l_mat[:, rows, cols], entries)
+    assert th.equal(th.triu(l_mat, 1), th.zeros_like(l_mat))
+    g = th.randn_like(l_mat)
+    l_mat.backward(g)
+    expect = th.where(rows == cols, g[:, rows, cols] * entries, g[:, rows, cols])
+    assert th.equal(z.grad, expect.detach())
+
+
+def test_normalize_follows_every_change_of_the_statistics():
+    # normalize keeps the cast statistics between changes: an update, a copy from another network
+    # and load_state_dict must each show in the next call
+    net, other = _net(), _net()
+    x = th.randn(32, 4) * 4 + 2
+
+    def fresh(n):
+        return ((x - n.obs_mean.float()) / th.sqrt(n.obs_var + n.norm_eps).float()).clamp(-n.obs_clip, n.obs_clip)
+
+    assert th.equal(net.normalize(x), fresh(net))
+    net.update_normalizer(x)
+    assert th.equal(net.normalize(x), fresh(net))
+    other.update_normalizer(x * 3)
+    net.copy_normalizer_from(other)
+    assert th.equal(net.normalize(x), fresh(other))
+    net.load_state_dict(_net().state_dict())
+    assert th.equal(net.normalize(x), x.clamp(-net.obs_clip, net.obs_clip))
+    assert net.normalize(x.double()).dtype == th.float64
+
+
+def test_train_mode_reaches_every_submodule():
+    model = _pendulum()
+    model.policy.set_training_mode(True)
+    assert all(m.training for m in model.q_net.modules())
+    assert not any(m.training for m in model.q_net_target.modules())
+    model.policy.set_training_mode(False)
+    assert not any(m.training for m in model.q_net.modules()) and not model.policy.training
+    model.q_net.train()
+    assert all(m.training for m in model.q_net.modules())
+    with pytest.raises(ValueError, match="boolean"):
+        model.q_net.train("yes")
 
 
 # ------------------------------------------------------------------ SB3 contract

@@ -48,6 +48,21 @@ def test_population_loss_is_the_sum_of_member_losses():
     assert float(pop) == pytest.approx(float(sum(singles)), rel=1e-5)
 
 
+def test_member_minibatch_is_drawn_from_its_own_column():
+    # sample_members' rows are rb.<array>[idx, k] for member k, idx the one uniform draw
+    model = _population(k=3).learn(120)
+    rb = model.replay_buffer
+    state = np.random.get_state()
+    obs, actions, next_obs, dones, rewards = model.sample_members(16)
+    np.random.set_state(state)
+    idx, col = np.random.randint(0, rb.pos, size=(3, 16)), np.arange(3)[:, None]
+    assert np.array_equal(obs.numpy(), rb.observations[idx, col])
+    assert np.array_equal(actions.numpy(), rb.actions[idx, col])
+    assert np.array_equal(next_obs.numpy(), rb.next_observations[idx, col])
+    assert np.array_equal(rewards.numpy()[..., 0], rb.rewards[idx, col])
+    assert np.array_equal(dones.numpy()[..., 0], rb.dones[idx, col] * (1 - rb.timeouts[idx, col]))
+
+
 def test_member_gradients_ignore_the_other_members_data():
     model = _population(k=3).learn(80)
     obs, actions, next_obs, dones, rewards = model.sample_members(16)

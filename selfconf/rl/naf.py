@@ -291,7 +291,7 @@ class NAF(OffPolicyAlgorithm):
             v, mu, l_mat = self.q_net(obs)
             q = v + self.q_net.advantage_from(mu, l_mat, data.actions)  # Q (3.18), as NAFNetwork.q_value
             loss = loss_fn(q, target)
-            self.policy.optimizer.zero_grad(set_to_none=True)
+            self._zero_grads()
             loss.backward()
             grad_norm = self._clip_grads()
             self.policy.optimizer.step()
@@ -313,15 +313,24 @@ class NAF(OffPolicyAlgorithm):
         upper = rb.buffer_size if rb.full else rb.pos
         k = self.n_members
         idx = np.random.randint(0, upper, size=(k, batch_size))
-        col = np.arange(k)[:, None]
+        rows = (idx * k + np.arange(k)[:, None]).ravel()  # (step, member) -> row of the (steps * K, ...) view
+
+        def pick(a: np.ndarray) -> np.ndarray:  # a[idx, member]: one take on rows, several times faster
+            return a.reshape(-1, *a.shape[2:]).take(rows, axis=0).reshape(k, batch_size, *a.shape[2:])
 
         def t(a: np.ndarray) -> th.Tensor:
             return th.as_tensor(a, device=self.device)
 
-        dones = rb.dones[idx, col] * (1 - rb.timeouts[idx, col])
-        return (t(rb.observations[idx, col]).float(), t(rb.actions[idx, col]).float(),
-                t(rb.next_observations[idx, col]).float(), t(dones[..., None]).float(),
-                t(rb.rewards[idx, col][..., None]).float())
+        dones = pick(rb.dones) * (1 - pick(rb.timeouts))
+        return (t(pick(rb.observations)).float(), t(pick(rb.actions)).float(),
+                t(pick(rb.next_observations)).float(), t(dones[..., None]).float(),
+                t(pick(rb.rewards)[..., None]).float())
+
+    def _zero_grads(self) -> None:
+        """``optimizer.zero_grad(set_to_none=True)`` on the one parameter list the optimiser holds,
+        without its profiler scope (about 30 us a call)."""
+        for p in self._params:
+            p.grad = None
 
     def _clip_grads(self) -> th.Tensor:
         """torch's ``clip_grad_norm_(self._params, max_grad_norm)``: the same foreach kernels, so the
@@ -359,7 +368,7 @@ class NAF(OffPolicyAlgorithm):
             v, mu, l_mat = self.q_net(obs)
             q = v + self.q_net.advantage_from(mu, l_mat, actions)
             member_loss = elementwise(q, target, reduction="none").mean(dim=(1, 2))  # (K,)
-            self.policy.optimizer.zero_grad(set_to_none=True)
+            self._zero_grads()
             member_loss.sum().backward()
             grad_norm = self._clip_member_grads()
             self.policy.optimizer.step()

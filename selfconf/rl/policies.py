@@ -142,23 +142,48 @@ class NAFNetwork(nn.Module):
             self.heads = nn.ModuleList(linear(w, k) for (_, w), k in zip(parts, (1, n, self.n_tril)))
 
         rows, cols = th.tril_indices(n, n)
-        self.register_buffer("tril_rows", rows, persistent=False)
-        self.register_buffer("tril_cols", cols, persistent=False)
         self.register_buffer("tril_is_diag", rows == cols, persistent=False)
+        # L's n*n entries, row-major, as indices into the n(n+1)/2 entries followed by one zero
+        gather = th.full((n * n,), self.n_tril, dtype=th.long)
+        gather[rows * n + cols] = th.arange(self.n_tril)
+        self.register_buffer("tril_gather", gather, persistent=False)
         members = () if k_members == 1 else (k_members,)
         self.register_buffer("obs_mean", th.zeros(*members, self.obs_dim, dtype=th.float64))
         self.register_buffer("obs_var", th.ones(*members, self.obs_dim, dtype=th.float64))
         self.register_buffer("obs_count", th.zeros(members, dtype=th.float64))
 
+    def train(self, mode: bool = True) -> "NAFNetwork":
+        """``nn.Module.train``: the ``training`` flag of this module and every submodule, set
+        directly (the network has no layer whose computation depends on it; SB3 flips it twice a
+        step, and ``Module.__setattr__`` on each submodule cost about 0.1 ms a step)."""
+        if not isinstance(mode, bool):
+            raise ValueError("training mode is expected to be boolean")
+        for m in self.modules():
+            m.__dict__["training"] = mode
+        return self
+
     # ---------------------------------------------------------------- normalisation
+    def _mean_std(self, dtype: th.dtype) -> tuple[th.Tensor, th.Tensor]:
+        """The statistics in ``dtype``, shaped to broadcast over a batch. Kept until ``obs_mean`` or
+        ``obs_var`` changes: any in-place write (an update, a copy, ``load_state_dict``) bumps a
+        tensor's version counter, which is the cache's key."""
+        key = (dtype, id(self.obs_mean), self.obs_mean._version, id(self.obs_var), self.obs_var._version)
+        cached = self.__dict__.get("_stats_cache")
+        if cached is None or cached[0] != key or th.is_inference_mode_enabled():
+            mean = self.obs_mean.to(dtype)
+            std = th.sqrt(self.obs_var + self.norm_eps).to(dtype)
+            if self.n_members > 1:  # (K, dim) statistics over (K, B, dim) observations
+                mean, std = mean.unsqueeze(-2), std.unsqueeze(-2)
+            cached = (key, mean, std)
+            if not th.is_inference_mode_enabled():  # an inference tensor cannot enter autograd later
+                self.__dict__["_stats_cache"] = cached
+        return cached[1], cached[2]
+
     def normalize(self, obs: th.Tensor) -> th.Tensor:
         """The network's input: the clamped normalised observation (or ``obs`` when disabled)."""
         if not self.normalize_input:
             return obs
-        mean = self.obs_mean.to(obs.dtype)
-        std = th.sqrt(self.obs_var + self.norm_eps).to(obs.dtype)
-        if self.n_members > 1:  # (K, dim) statistics over (K, B, dim) observations
-            mean, std = mean.unsqueeze(-2), std.unsqueeze(-2)
+        mean, std = self._mean_std(obs.dtype)
         return ((obs - mean) / std).clamp(-self.obs_clip, self.obs_clip)
 
     @th.no_grad()
@@ -234,9 +259,10 @@ class NAFNetwork(nn.Module):
             z.clamp(-self.l_offdiag_max, self.l_offdiag_max),
         )
         n = self.action_dim
-        l_mat = z.new_zeros(*z.shape[:-1], n, n)
-        l_mat[..., self.tril_rows, self.tril_cols] = entries
-        return l_mat
+        # a gather from the entries and one zero (cheaper than writing into a zero matrix, in both
+        # passes, and the same bits: each entry of L is one entry of z or an exact zero)
+        padded = th.cat([entries, entries.new_zeros(*entries.shape[:-1], 1)], dim=-1)
+        return padded.index_select(-1, self.tril_gather).reshape(*z.shape[:-1], n, n)
 
     def forward(self, obs: th.Tensor) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
         """(V (B, 1), mu (B, n) in [-1, 1], L (B, n, n)) for flat float observations (B, obs_dim);
@@ -383,7 +409,11 @@ class NAFPolicy(BasePolicy):
         return self.q_net.greedy_action(obs.unsqueeze(1)).squeeze(1)
 
     def set_training_mode(self, mode: bool) -> None:
-        """Train/eval mode of the online network; the target network stays in eval mode."""
+        """Train/eval mode of the online network; the target network stays in eval mode. SB3 calls
+        this two or three times a step; a call that changes nothing returns at once (walking the
+        modules cost about 0.2 ms a step)."""
+        if self.training == mode and self.q_net.training == mode:
+            return
         self.q_net.train(mode)
         self.training = mode
 

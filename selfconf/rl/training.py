@@ -119,6 +119,25 @@ class EpisodeSeeding(gym.Wrapper):
         return self.env.reset(seed=s, options=options)
 
 
+class MemberVecEnv(DummyVecEnv):
+    """SB3's ``DummyVecEnv`` (environment k steps member k, one after the other, an environment
+    that ends is reset at once), except that ``step`` hands back each environment's own info dict
+    rather than a deep copy of all of them (about 30 us per environment and step; a training reads
+    an info only in the step that made it). The observations, rewards and dones are SB3's."""
+
+    def step_wait(self):
+        for i, env in enumerate(self.envs):
+            obs, self.buf_rews[i], terminated, truncated, info = env.step(self.actions[i])
+            self.buf_dones[i] = terminated or truncated
+            info["TimeLimit.truncated"] = truncated and not terminated
+            if self.buf_dones[i]:
+                info["terminal_observation"] = obs
+                obs, self.reset_infos[i] = env.reset()
+            self.buf_infos[i] = info
+            self._save_obs(i, obs)
+        return self._obs_from_buf(), np.copy(self.buf_rews), np.copy(self.buf_dones), list(self.buf_infos)
+
+
 class LinearLR:
     """SB3 learning-rate schedule: ``start`` at the beginning of training (progress remaining 1)
     to ``end`` at its end (0), linearly. A class (not a lambda) so that saved models pickle it by
@@ -435,7 +454,7 @@ def train_population(members: list[Member], make_model: Callable[[Any], NAF], ke
     torch.set_num_threads(1)
     work_dir = Path(work_dir)
     seeders = [EpisodeSeeding(m.env, m.seed) for m in members]
-    vec = DummyVecEnv([(lambda s=s: s) for s in seeders])
+    vec = MemberVecEnv([(lambda s=s: s) for s in seeders])
     resumed = _resume(work_dir, key, vec, seeders)
     if resumed is None:
         for m in members:
