@@ -423,6 +423,7 @@ stages:
       - selfconf/rl/runs.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch09/__init__.py
+      - selfconf/rl/population.py
     params:
       - ch9.seeds
       - ch9.episodes

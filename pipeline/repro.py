@@ -260,16 +260,23 @@ def _unshipped(order, todo, stages, graph) -> dict[str, str]:
     return out
 
 
+#: Matrix stages whose members train in populations over their seeds (selfconf.rl.population):
+#: ``ch9_train@<case>-<seed>`` (one population per case), ``ch6_train@<cost>-<seed>`` (per cost).
+POPULATION_STAGES = ("ch9_train", "ch6_train")
+
+
 def _population_order(addresses: list[str]) -> list[str]:
-    """Members trained in populations (``ch9_train@<case>-<seed>``: one population per case) in
-    seed-major order, so that the parallel jobs start different populations and the later members
-    copy their runs from a finished one (selfconf.chapters.ch09.population); other groups keep DVC's order."""
+    """Members trained in populations (:data:`POPULATION_STAGES`) in seed-major order, so that the
+    parallel jobs start different populations and the later members copy their runs from a
+    finished one; other groups keep DVC's order."""
     def seed_major(a: str) -> tuple:
         group, _, item = a.partition("@")
-        case, _, seed = item.rpartition("-")
-        return (int(seed), case) if group == "ch9_train" and seed.isdigit() else (0, a)
+        config, _, seed = item.rpartition("-")
+        return (int(seed), config) if group in POPULATION_STAGES and seed.isdigit() else (0, a)
 
-    return sorted(addresses, key=seed_major) if all(a.startswith("ch9_train@") for a in addresses) else addresses
+    group = addresses[0].partition("@")[0] if addresses else ""
+    same = all(a.partition("@")[0] == group for a in addresses)
+    return sorted(addresses, key=seed_major) if same and group in POPULATION_STAGES else addresses
 
 
 def _some(items: list[str], n: int) -> str:

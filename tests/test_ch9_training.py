@@ -217,7 +217,8 @@ def test_bootstrap_interval():
 def test_runs_train_as_their_case_population_once(tmp_path):
     """Two seeds of a case: the first stage trains both, the second copies its run; the same bytes
     whichever runs first; a population of one is runs.train()'s single run."""
-    from selfconf.chapters.ch09.population import COMPLETE, train_ch9_member
+    from selfconf.chapters.ch09.population import train_ch9_member
+    from selfconf.rl.population import COMPLETE
 
     cfg = _cfg(episodes=2, seeds=[0, 1])
     a = train_ch9_member(cfg, "case1", 1, tmp_path / "a", progress=False)

@@ -272,3 +272,17 @@ def test_verify_leaves_wall_times_out_of_the_comparison():
     changed = ["data/ch12/timings/experiments.json", "data/ch9/timings/", "metrics/ch12.json",
                "data/ch12/eval/drl_s0.json", "dvc.lock", "data/timings.json"]
     assert compared(changed) == ["metrics/ch12.json", "data/ch12/eval/drl_s0.json", "dvc.lock", "data/timings.json"]
+
+
+def test_population_members_run_seed_major():
+    # the parallel jobs start different populations (ch9: per case, ch6: per cost) first; the later
+    # members then copy their runs out of a finished population; other matrices keep DVC's order
+    sys.path.insert(0, str(ROOT / "pipeline"))
+    import repro
+
+    ch6 = ["ch6_train@0-0", "ch6_train@0-1", "ch6_train@50-0", "ch6_train@50-1"]
+    assert repro._population_order(ch6) == ["ch6_train@0-0", "ch6_train@50-0", "ch6_train@0-1", "ch6_train@50-1"]
+    ch9 = ["ch9_train@case1-0", "ch9_train@case1-1", "ch9_train@case2_random_init-0"]
+    assert repro._population_order(ch9) == ["ch9_train@case1-0", "ch9_train@case2_random_init-0", "ch9_train@case1-1"]
+    other = ["ch6_eval@0-0", "ch6_eval@0-1", "ch6_eval@50-0"]
+    assert repro._population_order(other) == other
