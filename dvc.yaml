@@ -239,7 +239,10 @@ stages:
       - selfconf/rl/runs.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch06/__init__.py
+      - selfconf/chapters/ch06/population.py
+      - selfconf/rl/population.py
     params:
+      - ch6.seeds
       - ch5.comau.robot
       - ch5.comau.control
       - ch5.comau.sim.dt

@@ -95,3 +95,30 @@ def test_costs_on_the_command_line_are_checked(trained):
         S.parse_cost(p, "75")
     with pytest.raises(ValueError, match="not one of ch6.costs"):
         S.parse_cost(p, "50.0")  # dvc.yaml spells the run cost50
+
+
+def test_a_costs_seeds_train_as_one_population(trained, tmp_path):
+    """ch6_train's runs: a cost's seeds are one population, trained by whichever member runs first
+    and copied out by the others (the same bytes in either order); a population of one is the
+    single run of runs.train."""
+    from selfconf.chapters.ch06.population import train_ch6_member
+    from selfconf.rl.population import COMPLETE
+
+    p2 = [_params(tmp_path / d, episodes=2, seeds=[0, 1]) for d in ("a", "b")]
+    first = train_ch6_member(p2[0], "50", 1, progress=False)
+    marker = tmp_path / "a" / "ch6" / ".population" / "cost50" / COMPLETE
+    stamp = marker.stat().st_mtime_ns
+    a0 = train_ch6_member(p2[0], "50", 0, progress=False)
+    assert marker.stat().st_mtime_ns == stamp  # copied, not trained again
+    b0 = train_ch6_member(p2[1], "50", 0, progress=False)
+    assert a0 == S.run_paths(p2[0].data_dir, "50", 0)
+    for rel in (WEIGHTS, EPISODES):
+        assert filecmp.cmp(a0.train / rel, b0.train / rel, shallow=False), rel
+    assert not filecmp.cmp(first.train / WEIGHTS, a0.train / WEIGHTS, shallow=False)  # two agents
+    assert [r["episode"] for r in read_episodes(first.train / EPISODES)] == [1, 2]
+    p_full, _ = trained  # seeds [0], 3 episodes
+    one = train_ch6_member(_params(tmp_path / "c"), "50", 0, progress=False)
+    for rel in (WEIGHTS, EPISODES):
+        assert filecmp.cmp(one.train / rel, S.run_paths(p_full.data_dir, "50", 0).train / rel, shallow=False), rel
+    with pytest.raises(KeyError, match="seed 5 is not one of ch6.seeds"):
+        train_ch6_member(p2[0], "50", 5, progress=False)
