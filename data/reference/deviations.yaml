@@ -125,7 +125,7 @@
 - id: D6.9
   topic: Seeds, validation and Fig 6.4's trend
   thesis: "One training per cost; validation on 'a set of predefined trajectories'; a polynomial interpolation of the cumulative rewards."
-  choice: "Three seeds per cost; validation on the Fig 6.3 trajectory plus 20 random TVPs drawn like the training ones from seeds 10000-10019 (the same for every run), with the fixed structures on the same set; intervals from a stratified bootstrap (seeds, then trajectories); a degree-3 least-squares trend per seed."
+  choice: "Three seeds per cost, trained as one population per cost (NAF(n_members=3): independent agents in lockstep, equal in distribution to single trainings, not bit-equal to them); validation on the Fig 6.3 trajectory plus 20 random TVPs drawn like the training ones from seeds 10000-10019 (the same for every run), with the fixed structures on the same set; intervals from a stratified bootstrap (seeds, then trajectories); a degree-3 least-squares trend per seed."
   params: [ch6.seeds, ch6.validation, ch6.trend_degree]
 - id: D9.1
   topic: Simulator and arm model (Sec 9.3)
@@ -170,7 +170,7 @@
 - id: D9.9
   topic: Seeds and intervals (Table 9.2)
   thesis: "One training per case; Case 1 is deterministic, Cases 2-4 average 30 test simulations."
-  choice: "Three seeds per case; every case tested on 30 simulations (scenes seeded 10000-10029, common to every run and checkpoint); mean with a stratified bootstrap 95% interval (seeds, then tests)."
+  choice: "Five seeds per case, trained as one population per case (NAF(n_members=5): independent agents in lockstep, equal in distribution to single trainings, not bit-equal to them); every case tested on 30 simulations (scenes seeded 10000-10029, common to every run and checkpoint); mean with a stratified bootstrap 95% interval (seeds, then tests)."
   params: [ch9.seeds, ch9.eval]
 - id: D9.10
   topic: Figure 9.10 frames
