@@ -38,7 +38,8 @@ $(CLUSTER_STAMP): $(STAMP) requirements-cluster.lock
 # everything downstream of training from the shipped policies and compare bytes; rebuild: all.
 # TARGETS (optional): stages or patterns, with what they need (make repro TARGETS="ch12_summary ch6_*").
 # BACKEND=ray: every run a Ray task (pipeline/cluster.py), on a local Ray or the cluster at RAY_ADDRESS.
-JOBS ?= $(shell nproc)
+# nproc alone obeys an exported OMP_NUM_THREADS (then make repro would run one job)
+JOBS ?= $(shell env -u OMP_NUM_THREADS nproc)
 TARGETS ?=
 BACKEND ?= local
 BACKEND_DEPS := $(STAMP) $(if $(filter ray,$(BACKEND)),$(CLUSTER_STAMP))

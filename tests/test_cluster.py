@@ -57,7 +57,7 @@ def test_a_killed_worker_is_retried_and_resumes_to_identical_artifacts(tmp_path)
     proc = subprocess.Popen([sys.executable, "pipeline/repro.py", "--jobs", "1", "--no-push", "--backend", "ray", target],
                             cwd=ray_repo, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     log_path = ray_repo / "data" / "logs" / "ch6_train_0-0.log"
-    resume = ray_repo / "data" / "ch6" / ".resume" / "cost0_s0"
+    resume = ray_repo / "data" / "ch6" / ".population" / "cost0" / ".resume"  # a cost's seeds are one population
     pid, deadline = None, time.time() + 600
     while time.time() < deadline and proc.poll() is None:
         text = log_path.read_text() if log_path.exists() else ""
@@ -72,7 +72,7 @@ def test_a_killed_worker_is_retried_and_resumes_to_identical_artifacts(tmp_path)
     assert proc.returncode == 0, (out, err)
     log = log_path.read_text()
     assert log.count(ATTEMPT_TAG) == 2, log  # the first attempt, then Ray's retry
-    assert "resuming cost0_s0 after episode" in log, log
+    assert "resuming data/ch6/.population/cost0/.resume after episode" in log, log
     for rel in ("data/ch6/train/cost0_s0/episodes.json", "data/ch6/train/cost0_s0/weights.npz"):
         assert (ray_repo / rel).read_bytes() == (local / rel).read_bytes(), rel
     assert _lock_entry(ray_repo, target) == _lock_entry(local, target)  # model zip and replay buffer too

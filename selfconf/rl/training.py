@@ -417,7 +417,7 @@ def _resume(work_dir: Path, key: str, vec, seeders: list[EpisodeSeeding]) -> tup
     if not np.array_equal(obs, model._last_obs):
         raise RuntimeError(f"{work_dir}: resumed environment does not match the saved observation")
     rows = [state["rows"]] if single else state["rows"]
-    print(f"resuming {work_dir.name} after episode {len(rows[0])}")
+    print(f"resuming {work_dir} after episode {len(rows[0])}")
     return model, rows
 
 
