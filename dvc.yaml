@@ -203,7 +203,9 @@ stages:
           cache: false
 
   ch6_train:
-    meta: {training: true}   # make verify re-derives every stage but these from the shipped policies
+    # training: make verify re-derives every stage but these from the shipped policies;
+    # population: a cost's seeds train as one population (selfconf.rl.population), run seed-major
+    meta: {training: true, population: true}
     matrix:
       cost: ${ch6.costs}
       seed: ${ch6.seeds}
@@ -395,7 +397,7 @@ stages:
   # retrain them. A run is trained in its case's population over ch9.seeds (pipeline/ch9_train.py),
   # so the seeds are a parameter of every run.
   ch9_train:
-    meta: {training: true}
+    meta: {training: true, population: true}   # a case's seeds train as one population
     matrix:
       case: [case1, case2, case3, case4, case2_random_init, case4_random_init]
       seed: ${ch9.seeds}

@@ -91,6 +91,11 @@ def _is_training(stage) -> bool:
     return bool((getattr(stage, "meta", None) or {}).get("training"))
 
 
+def _is_population(stage) -> bool:
+    """A matrix stage whose members train as populations over their seeds (selfconf.rl.population)."""
+    return bool((getattr(stage, "meta", None) or {}).get("population"))
+
+
 def _times() -> dict[str, float]:
     out: dict[str, float] = {}
     for path in (SHIPPED_TIMES, LOCAL_TIMES):  # local measurements win
@@ -174,7 +179,8 @@ def plan(mode: str, targets: list[str] | None = None) -> tuple[list[Step], list[
     for u, ms in units.items():
         inner = {d for m in ms for d in deps[m]} & set(ms)
         assert not inner, f"members of the matrix stage {u} depend on each other ({sorted(inner)}): run them in order"
-    steps = {u: Step(u, _population_order(ms), {m: cmds[m] for m in ms}, "@" in ms[0],
+    steps = {u: Step(u, _population_order(ms) if _is_population(stages[ms[0]]) else ms, {m: cmds[m] for m in ms},
+                     "@" in ms[0],
                      {m: times.get(m) for m in ms}, {m: outs[m] for m in ms}) for u, ms in units.items()}
     # Kahn's algorithm, cheapest ready step first (unknown cost last, then dvc.yaml order)
     listed = [_group(a) for a in file_order]
@@ -260,23 +266,16 @@ def _unshipped(order, todo, stages, graph) -> dict[str, str]:
     return out
 
 
-#: Matrix stages whose members train in populations over their seeds (selfconf.rl.population):
-#: ``ch9_train@<case>-<seed>`` (one population per case), ``ch6_train@<cost>-<seed>`` (per cost).
-POPULATION_STAGES = ("ch9_train", "ch6_train")
-
-
 def _population_order(addresses: list[str]) -> list[str]:
-    """Members trained in populations (:data:`POPULATION_STAGES`) in seed-major order, so that the
-    parallel jobs start different populations and the later members copy their runs from a
-    finished one; other groups keep DVC's order."""
+    """The members of a matrix stage that trains populations over its seeds (``meta: {population:
+    true}`` in dvc.yaml; the seed is the matrix's last axis, ``<stage>@<config>-<seed>``) in
+    seed-major order, so that the parallel jobs start different populations and the later members
+    copy their runs from a finished one (selfconf.rl.population)."""
     def seed_major(a: str) -> tuple:
-        group, _, item = a.partition("@")
-        config, _, seed = item.rpartition("-")
-        return (int(seed), config) if group in POPULATION_STAGES and seed.isdigit() else (0, a)
+        config, _, seed = a.partition("@")[2].rpartition("-")
+        return int(seed), config
 
-    group = addresses[0].partition("@")[0] if addresses else ""
-    same = all(a.partition("@")[0] == group for a in addresses)
-    return sorted(addresses, key=seed_major) if same and group in POPULATION_STAGES else addresses
+    return sorted(addresses, key=seed_major)
 
 
 def _some(items: list[str], n: int) -> str:

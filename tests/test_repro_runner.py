@@ -276,13 +276,17 @@ def test_verify_leaves_wall_times_out_of_the_comparison():
 
 def test_population_members_run_seed_major():
     # the parallel jobs start different populations (ch9: per case, ch6: per cost) first; the later
-    # members then copy their runs out of a finished population; other matrices keep DVC's order
+    # members then copy their runs out of a finished population. dvc.yaml marks the stages that
+    # train populations (meta population), each a matrix whose last axis is the seed
     sys.path.insert(0, str(ROOT / "pipeline"))
     import repro
+    import yaml
 
     ch6 = ["ch6_train@0-0", "ch6_train@0-1", "ch6_train@50-0", "ch6_train@50-1"]
     assert repro._population_order(ch6) == ["ch6_train@0-0", "ch6_train@50-0", "ch6_train@0-1", "ch6_train@50-1"]
     ch9 = ["ch9_train@case1-0", "ch9_train@case1-1", "ch9_train@case2_random_init-0"]
     assert repro._population_order(ch9) == ["ch9_train@case1-0", "ch9_train@case2_random_init-0", "ch9_train@case1-1"]
-    other = ["ch6_eval@0-0", "ch6_eval@0-1", "ch6_eval@50-0"]
-    assert repro._population_order(other) == other
+    stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
+    marked = {name for name, st in stages.items() if (st.get("meta") or {}).get("population")}
+    assert marked == {"ch6_train", "ch9_train"}
+    assert all(list(stages[name]["matrix"])[-1] == "seed" for name in marked)

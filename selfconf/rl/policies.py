@@ -168,14 +168,15 @@ class NAFNetwork(nn.Module):
         ``obs_var`` changes: any in-place write (an update, a copy, ``load_state_dict``) bumps a
         tensor's version counter, which is the cache's key."""
         key = (dtype, id(self.obs_mean), self.obs_mean._version, id(self.obs_var), self.obs_var._version)
+        inference = th.is_inference_mode_enabled()  # an inference tensor cannot enter autograd later: never kept
         cached = self.__dict__.get("_stats_cache")
-        if cached is None or cached[0] != key or th.is_inference_mode_enabled():
+        if inference or cached is None or cached[0] != key:
             mean = self.obs_mean.to(dtype)
             std = th.sqrt(self.obs_var + self.norm_eps).to(dtype)
             if self.n_members > 1:  # (K, dim) statistics over (K, B, dim) observations
                 mean, std = mean.unsqueeze(-2), std.unsqueeze(-2)
             cached = (key, mean, std)
-            if not th.is_inference_mode_enabled():  # an inference tensor cannot enter autograd later
+            if not inference:
                 self.__dict__["_stats_cache"] = cached
         return cached[1], cached[2]
 

@@ -48,15 +48,15 @@ def cache_dir(paths: RunPaths) -> Path:
     return Path(paths.data_dir) / paths.chapter / ".population" / paths.case
 
 
-def train_member(specs: list[RunSpec], seed: int, *, save_checkpoints: bool = False, progress: bool = True,
-                 desc: str = "") -> RunPaths:
+def train_member(specs: list[RunSpec], seed: int, *, seeds_param: str, save_checkpoints: bool = False,
+                 progress: bool = True, desc: str = "") -> RunPaths:
     """The run of ``specs`` with ``seed``, trained in the population of all ``specs`` (one
-    configuration, one seed each; a population of one is the single agent of
-    :func:`selfconf.rl.runs.train`); its artifacts are written to its :class:`RunPaths` as a single
-    run's."""
+    configuration, one seed each, the seeds of params key ``seeds_param``, which a wrong seed's
+    error names; a population of one is the single agent of :func:`selfconf.rl.runs.train`); its
+    artifacts are written to its :class:`RunPaths` as a single run's."""
     seeds = [s.seed for s in specs]
     if seed not in seeds:
-        raise KeyError(f"seed {seed} is not one of the population's seeds {seeds}")
+        raise KeyError(f"seed {seed} is not one of {seeds_param} {seeds}")
     if len(set(seeds)) != len(seeds) or len({(s.paths.chapter, s.paths.case) for s in specs}) != 1:
         raise ValueError(f"a population is one configuration's runs with distinct seeds: {[s.paths.name for s in specs]}")
     cache = cache_dir(specs[0].paths)

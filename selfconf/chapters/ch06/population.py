@@ -14,8 +14,5 @@ from selfconf.rl.training import RunPaths
 def train_ch6_member(p: Params, cost_text: str, seed: int, *, progress: bool = True) -> RunPaths:
     """Run (``cost_text`` as dvc.yaml spells it, ``seed``), trained in the population of its cost
     over ``ch6.seeds``; its artifacts are written to its :class:`RunPaths` as a single run's."""
-    seeds = list(p.ch6.seeds)
-    if seed not in seeds:
-        raise KeyError(f"seed {seed} is not one of ch6.seeds {seeds}")
-    return train_member([run_spec(p, cost_text, s) for s in seeds], seed, progress=progress,
-                        desc=f"cost {cost_text} seeds {seeds}")
+    return train_member([run_spec(p, cost_text, s) for s in p.ch6.seeds], seed, seeds_param="ch6.seeds",
+                        progress=progress, desc=f"cost {cost_text} seeds {list(p.ch6.seeds)}")

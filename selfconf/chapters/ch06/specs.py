@@ -3,9 +3,9 @@
 One training = one (cost, seed): ``ch6.episodes`` episodes of 99 decisions on random TVPs
 (:func:`run_spec`: the same artifacts, seeding and exact resume as Chapter 9) under
 ``<data_dir>/ch6/``; a cost's seeds train as one population
-(:mod:`selfconf.chapters.ch06.population`), as Chapter 9's case's seeds do. Validation (:func:`validate`) runs the greedy policy on
-the predefined trajectories of ``ch6.validation`` and on ``n_random`` random ones (the same for
-every cost and seed: paired comparisons), and :func:`fixed_structure` runs the always-decentralized
+(:mod:`selfconf.chapters.ch06.population`), as Chapter 9's case's seeds do. Validation
+(:func:`validate`) runs the greedy policy on the predefined trajectories of ``ch6.validation`` and
+on ``n_random`` random ones (the same for every cost and seed: paired comparisons), and :func:`fixed_structure` runs the always-decentralized
 and always-centralized baselines on the same set.
 
 Run names are ``cost<cost as written in params.yaml>`` (``cost0``, ``cost50``, ``cost200``), the

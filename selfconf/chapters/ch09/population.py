@@ -18,8 +18,5 @@ def train_ch9_member(cfg: Ch9Cfg, case: str, seed: int, data_dir, *, save_checkp
     ``cfg.seeds``; its artifacts are written to its :class:`RunPaths` as a single run's."""
     if case not in cfg.cases:
         raise KeyError(f"unknown case {case!r}; params.yaml ch9.cases has {sorted(cfg.cases)}")
-    if seed not in cfg.seeds:
-        raise KeyError(f"seed {seed} is not one of ch9.seeds {list(cfg.seeds)}")
     specs = [run_spec(cfg, RunPaths(Path(data_dir), case, s)) for s in cfg.seeds]
-    return train_member(specs, seed, save_checkpoints=save_checkpoints, progress=progress,
-                        desc=f"{case} seeds {list(cfg.seeds)}")
+    return train_member(specs, seed, seeds_param="ch9.seeds", save_checkpoints=save_checkpoints, progress=progress)
