@@ -322,3 +322,44 @@ def test_load_builds_a_thesis_case_by_name_from_params():
     assert ca.load("case7", P).task.cfg == P.ch10.cases["case7"]
     with pytest.raises(KeyError, match="no case 'case9'.*case1"):
         ca.load("case9", P)
+
+
+def test_physics_step_is_dm_controls_step_bit_for_bit():
+    """The task's Physics.step (MuJoCo calls without the wrapper's per-call cost) leaves mjData as
+    dm_control's own Physics.step does, for the legacy step, RK4 and the plain mj_step."""
+    from dm_control.mujoco import engine
+
+    for integrator, legacy in ((mujoco.mjtIntegrator.mjINT_EULER, True),
+                               (mujoco.mjtIntegrator.mjINT_RK4, True),
+                               (mujoco.mjtIntegrator.mjINT_EULER, False)):
+        states = []
+        for step in (ca.Physics.step, engine.Physics.step):
+            env = _case("case4", 3)
+            env.reset()
+            ph = env.physics
+            ph.model.opt.integrator = integrator
+            ph.legacy_step = legacy
+            for a in _actions(1, 40):
+                ph.data.ctrl[:] = a
+                ph.update_velocity_gains()
+                step(ph, 10)
+            states.append(np.concatenate([ph.data.qpos, ph.data.qvel, ph.data.qacc, ph.data.site_xpos.ravel(),
+                                          ph.data.M, [ph.data.time]]))
+        assert states[0].tobytes() == states[1].tobytes(), (integrator, legacy)
+
+
+def test_physics_step_reports_an_invalid_state_as_dm_control_does(caplog):
+    from dm_control.rl import control
+
+    env = _case("case1", 0)
+    env.reset()
+    env.physics.data.qpos[2] = np.nan  # MuJoCo warns (bad qpos) and resets the state
+    with pytest.raises(control.PhysicsError, match="Physics state is invalid. Warning.*BADQPOS"):
+        env.physics.step(10)
+    env = _case("case1", 0)  # a fresh count (MuJoCo's reset clears it, then counts this one)
+    env.reset()
+    env.physics.data.qpos[2] = np.inf
+    with env.physics.suppress_physics_errors(), caplog.at_level("WARNING"):
+        env.physics.step(10)  # a logged warning, no error
+    assert "Physics state is invalid. Warning(s) raised: mjWARN_BADQPOS" in caplog.text
+    assert np.isfinite(env.physics.data.qpos).all()

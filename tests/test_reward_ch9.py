@@ -81,3 +81,5 @@ def test_one_step_of_floats_is_bit_equal_to_the_array_path():
         terms = reward_terms(x, u[i], y, CFG)
         assert terms == (arr_t[i], arr_a[i], arr_o[i])
         assert reward(x, u[i], y, CFG) == weighted(*terms, CFG) == arr_r[i]
+    floor = CFG.k_r * arr_t / CFG.c3  # both sides of R_O's max (9.10) are exercised
+    assert 0 < np.sum(floor >= obstacle_term(d_o, CFG.d_ref, CFG.p)) < d_t.size

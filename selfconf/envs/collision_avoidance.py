@@ -38,11 +38,14 @@ obstacle, once per control step.
 
 from __future__ import annotations
 
+import logging
+import math
 from collections import OrderedDict
 
 import mujoco
 import numpy as np
 from dm_control import mujoco as dm_mujoco
+from dm_control.mujoco import engine as dm_engine
 from dm_control.rl import control
 from dm_env import specs
 
@@ -59,6 +62,7 @@ OBSERVATION_SIZES = (6, 6, 3, 3, 3, 1)
 DISTANCE_CAP = 10.0
 #: The per-step quantities kept in ``last_info`` (the training code logs them).
 INFO_KEYS = ("d_target", "d_obstacle", "collision", "R_T", "R_A", "R_O", "reward")
+_RK4 = int(mujoco.mjtIntegrator.mjINT_RK4)  # an int: comparing with the pybind enum costs ~1 us
 
 class Physics(dm_mujoco.Physics):
     """The scene's MuJoCo physics with the geometric queries of the task (no reward logic)."""
@@ -77,6 +81,37 @@ class Physics(dm_mujoco.Physics):
                                   for g in robot.COLLISION_GEOMS)
         gain = getattr(self, "_velocity_gain", None)
         self.velocity_loop = None if gain is None else robot.VelocityLoop(m, gain)
+
+    def step(self, nstep: int = 1) -> None:
+        """dm_control's ``Physics.step``: the same MuJoCo calls in the same order (legacy step:
+        ``mj_step2``, ``mj_step`` x (nstep - 1), ``mj_step1``, so mjData's position and velocity
+        fields match the new state), the same check that no MuJoCo warning was raised, and the same
+        error; without the per-call Python cost of the wrapper's context manager and ``model.opt``
+        lookup (~15 us of a ~130 us control step)."""
+        m, d, warnings, before = self._m, self._d, self._warnings, self._warnings_before
+        np.copyto(before, warnings)
+        if not self.legacy_step:
+            mujoco.mj_step(m, d, nstep)
+        elif m.opt.integrator != _RK4:
+            mujoco.mj_step2(m, d)
+            if nstep > 1:
+                mujoco.mj_step(m, d, nstep - 1)
+            mujoco.mj_step1(m, d)
+        else:
+            mujoco.mj_step(m, d, nstep)
+            mujoco.mj_step1(m, d)
+        if (warnings > before).any():
+            self._invalid_state(before)
+
+    def _invalid_state(self, before: np.ndarray) -> None:
+        """dm_control's reaction to new MuJoCo warnings: ``PhysicsError``, or a logged warning
+        inside ``suppress_physics_errors``."""
+        new = np.greater(self._warnings, before)
+        names = ", ".join(n for n, hit in zip(mujoco.mjtWarning.__members__, new) if hit)
+        message = dm_engine._INVALID_PHYSICS_STATE.format(warning_names=names)  # noqa: SLF001
+        if self._warnings_cause_exception:
+            raise control.PhysicsError(message)
+        logging.warning(message)
 
     def __getstate__(self):
         return self.data, getattr(self, "_velocity_gain", None)
@@ -266,7 +301,7 @@ class CollisionAvoidance(SeededTask):
         if a.shape != self._v_max.shape:
             raise ValueError(f"action must have shape {self._v_max.shape} (joint velocity references "
                              f"of {', '.join(robot.JOINT_NAMES)}), got {a.shape}")
-        if not ((a >= self._v_lo) & (a <= self._v_max)).all():  # False for NaN too
+        if not (np.abs(a) <= self._v_max).all():  # the bound is symmetric; False for NaN too
             for i, (v, hi) in enumerate(zip(a, self._v_max)):
                 if not (-hi <= v <= hi):
                     raise ValueError(
@@ -333,7 +368,7 @@ class CollisionAvoidance(SeededTask):
         a = np.asarray(action, dtype=np.float64)
         self._check_action(a)
         self._action[:] = a
-        physics.data.ctrl[:] = a
+        physics._d.ctrl[:] = a  # noqa: SLF001 (as in get_observation)
         physics.update_velocity_gains()
         # The obstacle is kinematic: place it where it is at the end of this control step, so the
         # kinematics pass that ends Physics.step sees robot and obstacle at the same instant.
@@ -344,7 +379,8 @@ class CollisionAvoidance(SeededTask):
             physics.set_target_position(self._target_pos)
 
     def after_step(self, physics):
-        d_target = float(np.linalg.norm(physics.ee_position() - physics.target_position()))
+        e = physics.ee_position() - physics.target_position()
+        d_target = math.sqrt(e.dot(e))  # np.linalg.norm's own sum and root, without its wrapper
         d_obstacle = physics.obstacle_distance()
         cfg = self.reward_cfg
         r_t, r_a, r_o = reward_mod.reward_terms(d_target, self._action, d_obstacle, cfg)
@@ -354,7 +390,7 @@ class CollisionAvoidance(SeededTask):
                           "R_O": float(r_o), "reward": self._reward}
 
     def get_observation(self, physics):
-        d = physics.data
+        d = physics._d  # noqa: SLF001 (mujoco's MjData: dm_control's wrapper costs a lookup per field)
         obs = OrderedDict()
         obs["q"] = d.qpos.copy()
         obs["qdot"] = d.qvel.copy()

@@ -63,8 +63,7 @@ class DmControlGym(gym.Env):
         return self.dm_env.task
 
     def _flatten(self, observation) -> np.ndarray:
-        out = np.concatenate([observation[k].ravel() for k in self._obs_keys]).astype(np.float32)
-        return out
+        return np.concatenate([observation[k].ravel() for k in self._obs_keys], dtype=np.float32)
 
     def _info(self) -> dict[str, Any]:
         info = getattr(self.dm_env.task, "last_info", None)

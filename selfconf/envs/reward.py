@@ -61,8 +61,10 @@ def reward_terms(d_target, u, d_obstacle, cfg: RewardCfg):
     """
     r_t = huber(d_target, cfg.delta)
     r_a = action_term(u)
-    r_o = np.maximum(cfg.k_r * r_t / cfg.c3, obstacle_term(d_obstacle, cfg.d_ref, cfg.p))
-    return r_t, r_a, r_o
+    floor, r_o = cfg.k_r * r_t / cfg.c3, obstacle_term(d_obstacle, cfg.d_ref, cfg.p)
+    if isinstance(floor, float) and isinstance(r_o, float):  # one step: np.maximum's rule, in Python
+        return r_t, r_a, (floor if floor >= r_o or floor != floor else r_o)
+    return r_t, r_a, np.maximum(floor, r_o)
 
 
 def weighted(r_t, r_a, r_o, cfg: RewardCfg):

@@ -326,13 +326,17 @@ class VelocityLoop:
             raise ValueError("VelocityLoop expects actuator i on joint i with dof i (build_mjcf's layout)")
         self.model, self.gain = model, float(gain)
         self._diag = (model.M_rowadr + model.M_rownnz - 1).copy()  # CSR rows end on the diagonal
-        self._kv = np.empty(n)
+        # Views into the model's own arrays (they live as long as the model): the per-step update
+        # writes through them, without building the views again each control step.
+        self._gain_kv = model.actuator_gainprm[:, 0]
+        self._bias_kv = model.actuator_biasprm[:, 2]
 
     def update(self, data: mujoco.MjData) -> np.ndarray:
-        np.multiply(data.M[self._diag], self.gain, out=self._kv)
-        self.model.actuator_gainprm[:, 0] = self._kv
-        self.model.actuator_biasprm[:, 2] = -self._kv
-        return self._kv
+        """Write kv of the current configuration into the actuators; returns kv (a view of
+        ``actuator_gainprm[:, 0]``)."""
+        np.multiply(data.M[self._diag], self.gain, out=self._gain_kv)
+        np.negative(self._gain_kv, out=self._bias_kv)
+        return self._gain_kv
 
 
 @functools.lru_cache(maxsize=16)
