@@ -742,13 +742,16 @@ stages:
       - ${data_dir}/ch10/models/${ch10.table_10_1.target}_from_${ch10.table_10_1.source}_${item.mode}_s${item.seed}
 
   ch10_ex_novo:
-    meta: {training: true}
+    meta: {training: true, population: true}   # a case's seeds train as one population
     matrix:
       run: ${ch10.table_10_2}
       seed: ${ch10.table_10_2_seeds}
-    cmd: python pipeline/ch10_scalability.py --case ${item.run.case} --mode ex_novo --seed ${item.seed}
+    cmd: python pipeline/ch10_ex_novo.py --case ${item.run.case} --seed ${item.seed}
     deps:
-      - pipeline/ch10_scalability.py
+      - pipeline/ch10_ex_novo.py
+      - pipeline/_run_args.py
+      - selfconf/chapters/ch10/population.py
+      - selfconf/rl/population.py
       - selfconf/chapters/ch10/transfer.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
@@ -782,6 +785,8 @@ stages:
       - ch9.naf
       - ch9.eval.checkpoint_every
       - ch10.cases.${item.run.case}
+      - ch10.table_10_2            # the case's entry (its source is checked)
+      - ch10.table_10_2_seeds      # the population
     outs:
       - ${data_dir}/ch10/train/${item.run.case}_ex_novo_s${item.seed}:
           cache: false

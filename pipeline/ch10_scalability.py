@@ -1,10 +1,10 @@
-"""DVC stage: one Table 10.2 training (Sec 10.2): a new case ex novo or transferred from its source.
+"""DVC stage: one Table 10.2 transfer training (Sec 10.2): a new case transferred from its source.
 
     python pipeline/ch10_scalability.py --case case5 --mode experience --seed 0 [--params params.yaml]
 
-``--mode ex_novo`` trains the case from scratch; ``model`` / ``experience`` start from run
-``<source>_s<seed>`` of Chapter 9, ``source`` being the case's entry of ``ch10.table_10_2``.
-Writes ``<data_dir>/ch10/train/<run>/`` and ``models/<run>/`` as a Chapter 9 training.
+``model`` / ``experience`` start from run ``<source>_s<seed>`` of Chapter 9, ``source`` being the
+case's entry of ``ch10.table_10_2``; the ex-novo runs are ``pipeline/ch10_ex_novo.py``'s. Writes
+``<data_dir>/ch10/train/<run>/`` and ``models/<run>/`` as a Chapter 9 training.
 """
 
 from __future__ import annotations
@@ -26,8 +26,9 @@ def main(argv=None):
     args = ap.parse_args(argv)
     p = load_params(args.params)
     source = source_of(p, args.case)
-    if args.mode != "ex_novo" and args.mode not in p.ch10.table_10_2_modes:
-        raise SystemExit(f"--mode {args.mode!r} is not ex_novo or one of ch10.table_10_2_modes {list(p.ch10.table_10_2_modes)}")
+    if args.mode not in p.ch10.table_10_2_modes:
+        hint = " (ex-novo runs: pipeline/ch10_ex_novo.py)" if args.mode == "ex_novo" else ""
+        raise SystemExit(f"--mode {args.mode!r} is not one of ch10.table_10_2_modes {list(p.ch10.table_10_2_modes)}{hint}")
     runs.train(run_spec(p, args.case, source, args.mode, args.seed))
 
 

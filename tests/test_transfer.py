@@ -125,3 +125,33 @@ def test_modes_and_their_inputs(source):
         T.make_transfer_agent(lambda vec: model, "experience")
     with pytest.raises(ValueError, match="transfer mode must be one of"):
         T.make_transfer_agent(lambda vec: model, "weights")
+
+
+def test_new_cases_ex_novo_train_as_their_case_population(tmp_path):
+    """Table 10.2's ex-novo runs: a case's seeds train once as one population, each stage copies
+    its run out (the same bytes whichever runs first); a transfer, which starts from its own agent,
+    is refused by the population trainer instead of being trained ex novo."""
+    from selfconf.chapters.ch10.population import train_ex_novo_member
+    from selfconf.rl.population import COMPLETE
+
+    def params(data_dir):
+        return parse_params(merge(smoke_params_dict(), {"data_dir": str(data_dir), "ch9": {"episodes": 2, "seeds": [0, 1]},
+                                                        "ch10": {"seeds": [0, 1], "table_10_2_seeds": [0, 1]}}))
+
+    a1 = train_ex_novo_member(params(tmp_path / "a"), "case6", 1, progress=False)
+    marker = tmp_path / "a" / "ch10" / ".population" / "case6_ex_novo" / COMPLETE
+    stamp = marker.stat().st_mtime_ns
+    a0 = train_ex_novo_member(params(tmp_path / "a"), "case6", 0, progress=False)
+    assert marker.stat().st_mtime_ns == stamp  # copied, not trained again
+    b0 = train_ex_novo_member(params(tmp_path / "b"), "case6", 0, progress=False)
+    assert a0.train == tmp_path / "a" / "ch10" / "train" / "case6_ex_novo_s0"
+    for rel in (WEIGHTS, "episodes.json"):
+        assert (a0.train / rel).read_bytes() == (b0.train / rel).read_bytes(), rel
+    assert (a0.train / WEIGHTS).read_bytes() != (a1.train / WEIGHTS).read_bytes()  # two members, two agents
+    assert T.stored(T.read_buffer(a1.models / BUFFER)) == 2 * params(tmp_path).ch9.env.n_steps
+    with pytest.raises(KeyError, match="seed 4 is not one of ch10.table_10_2_seeds"):
+        train_ex_novo_member(params(tmp_path / "a"), "case6", 4, progress=False)
+    p = params(tmp_path / "c")
+    transfers = [T.run_spec(p, "case6", "case2", "model", s) for s in (0, 1)]
+    with pytest.raises(ValueError, match="case6_from_case2_model_s0.*start from their own agent"):
+        runs.train_together(transfers, tmp_path / "c" / "work")

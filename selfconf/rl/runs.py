@@ -127,6 +127,9 @@ def train_together(specs: list[RunSpec], work_dir, members: list[Member] | None 
     first = specs[0]
     if any((s.naf, s.episodes, s.n_steps) != (first.naf, first.episodes, first.n_steps) for s in specs):
         raise ValueError("a population's members must share their NAF settings and budget")
+    if any(s.make_model is not None for s in specs):  # e.g. a transfer's start (Chapter 10)
+        raise ValueError(f"a population builds its members' agents itself: {[s.paths.name for s in specs if s.make_model]} "
+                         "start from their own agent (make_model), which train() trains alone")
     seeds = [s.seed for s in specs]
     return train_population(
         members or [s.member() for s in specs],

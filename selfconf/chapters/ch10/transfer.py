@@ -183,12 +183,11 @@ def run_spec(p, target: str, source: str | None, mode: str, seed: int):
     stage = "ch10_ex_novo" if source is None else "ch10_transfer" if target in p.ch9.cases else "ch10_scalability"
     base = ch9_spec(cfg, out, case=target, stage=stage)
     ls = p.ch10.learning_starts_after_transfer
-    make_agent = base.new_agent
     if source is None:
-        factory, _ = make_transfer_agent(make_agent, mode)
+        factory = base.make_model  # ex novo: Chapter 9's own agent (so it can join a population)
     else:
         src = RunPaths(Path(p.data_dir), source, seed)
-        factory, _ = make_transfer_agent(make_agent, mode, src.train / "weights.npz",
+        factory, _ = make_transfer_agent(base.new_agent, mode, src.train / "weights.npz",
                                          src.models / "replay_buffer.pkl", learning_starts=ls)
     return replace(base, make_model=factory,
                    shaping={**base.shaping, "source": source, "mode": mode, "learning_starts_after_transfer": ls},
