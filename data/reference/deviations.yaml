@@ -225,7 +225,7 @@
 - id: D10.4
   topic: Runs behind Table 10.2
   thesis: "One training per scenario and strategy (Table 10.2 shows one value each)."
-  choice: "Two seeds per scenario and strategy (ex novo, model transfer, experience transfer): 18 trainings of 550 episodes, about 10 min each on one core. Table 10.1 uses three seeds; the third seed of Table 10.2 is a params change (ch10.table_10_2_seeds) and 9 more trainings away."
+  choice: "Two seeds per scenario and strategy (ex novo, model transfer, experience transfer): 18 trainings of 550 episodes, about 10 min each on one core; each case's ex novo seeds train as one population (NAF(n_members=2): independent agents in lockstep, equal in distribution to single trainings, not bit-equal to them), the transfers one training at a time. Table 10.1 uses three seeds; the third seed of Table 10.2 is a params change (ch10.table_10_2_seeds) and 9 more trainings away."
   params: [ch10.table_10_2_seeds]
 - id: D12.1
   topic: UR5 model and scene (Figures 12.1-12.2)
