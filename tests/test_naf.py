@@ -284,6 +284,32 @@ def test_same_seed_same_run():
     assert not np.array_equal(m1.replay_buffer.actions[:n], m3.replay_buffer.actions[:n])
 
 
+def test_one_agents_minibatch_is_sb3s_sample_bit_for_bit(monkeypatch):
+    """One agent on SB3's plain buffer draws its minibatch through the population's sampler: the
+    same draws as ReplayBuffer.sample, so training leaves the same bits; other buffers keep their
+    own sample."""
+    from stable_baselines3.common.buffers import ReplayBuffer
+
+    def run(plain: bool):
+        model = _pendulum(seed=5)
+        assert model._plain_buffer()
+        if not plain:
+            monkeypatch.setattr(NAF, "_plain_buffer", lambda self: False)
+        model.learn(400)
+        monkeypatch.undo()
+        return _state(model), np.random.random()  # the global RNG left where SB3's sample leaves it
+
+    (a, ra), (b, rb) = run(True), run(False)
+    _assert_same_state(a, b)
+    assert ra == rb
+
+    class NStep(ReplayBuffer):
+        pass
+
+    assert not _pendulum(replay_buffer_class=NStep)._plain_buffer()
+    assert not _pendulum(optimize_memory_usage=True, replay_buffer_kwargs={"handle_timeout_termination": False})._plain_buffer()
+
+
 def test_set_parameters_copies_online_and_target():
     src = _pendulum(seed=1).learn(250)
     assert not th.equal(src.q_net.head.weight, src.q_net_target.head.weight)  # the target lags

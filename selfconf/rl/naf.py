@@ -278,18 +278,25 @@ class NAF(OffPolicyAlgorithm):
         self._update_learning_rate(self.policy.optimizer)
         loss_fn = F.mse_loss if self.loss == "mse" else F.smooth_l1_loss
         flat = self.policy.flat_obs
+        plain = self._plain_buffer()
         losses = []
         for _ in range(gradient_steps):
-            data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
-            obs, next_obs = flat(data.observations), flat(data.next_observations)
+            if plain:  # SB3's sample, bit for bit (the same draws), without its fancy indexing
+                obs, actions, next_obs, dones, rewards = (x[0] for x in self.sample_members(batch_size))
+                gamma = self.gamma
+            else:
+                data = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)  # type: ignore[union-attr]
+                obs, actions, next_obs, dones, rewards = (data.observations, data.actions, data.next_observations,
+                                                          data.dones, data.rewards)
+                gamma = data.discounts if data.discounts is not None else self.gamma
+            obs, next_obs = flat(obs), flat(next_obs)
             if self.normalize_input:
                 self.q_net.update_normalizer(obs)
                 self.q_net_target.copy_normalizer_from(self.q_net)
-            gamma = data.discounts if data.discounts is not None else self.gamma
             with th.no_grad():
-                target = naf_td_target(data.rewards, data.dones, self.q_net_target.value(next_obs), gamma, self.reward_scale)
+                target = naf_td_target(rewards, dones, self.q_net_target.value(next_obs), gamma, self.reward_scale)
             v, mu, l_mat = self.q_net(obs)
-            q = v + self.q_net.advantage_from(mu, l_mat, data.actions)  # Q (3.18), as NAFNetwork.q_value
+            q = v + self.q_net.advantage_from(mu, l_mat, actions)  # Q (3.18), as NAFNetwork.q_value
             loss = loss_fn(q, target)
             self._zero_grads()
             loss.backward()
@@ -305,6 +312,15 @@ class NAF(OffPolicyAlgorithm):
             self.last_train_loss = float(th.stack(losses).mean())
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
         self.logger.record("train/loss", self.last_train_loss)
+
+    def _plain_buffer(self) -> bool:
+        """Whether :meth:`sample_members` draws exactly what SB3's ``ReplayBuffer.sample`` would for
+        one agent: SB3's own buffer class on one environment, without its memory-saving layout or a
+        VecNormalize (its second draw, the environment index, takes nothing from numpy's RNG when
+        there is one environment). A subclass (n-step, HER...) keeps its own ``sample``."""
+        rb = self.replay_buffer
+        return (type(rb) is ReplayBuffer and rb.n_envs == 1 and not rb.optimize_memory_usage
+                and self._vec_normalize_env is None)
 
     def sample_members(self, batch_size: int) -> tuple[th.Tensor, ...]:
         """Member k's minibatch from column k of the replay buffer, for every k: (obs, actions,
