@@ -1213,7 +1213,7 @@ stages:
           cache: false
 
   ch12_train:
-    meta: {training: true}
+    meta: {training: true, population: true}   # the seeds train as one population
     matrix:
       seed: ${ch12.seeds}
     cmd: python pipeline/ch12_train.py --seed ${item.seed}
@@ -1248,6 +1248,8 @@ stages:
       - selfconf/bagio.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch12/__init__.py
+      - selfconf/chapters/ch12/population.py
+      - selfconf/rl/population.py
     params:
       - ch12.episodes
       - ch12.resume_every
@@ -1256,6 +1258,7 @@ stages:
       - ch12.naf
       - ch12.scene
       - ch12.operator.idle_s
+      - ch12.seeds               # the population
     outs:
       - ${data_dir}/ch12/train/drl_s${item.seed}:
           cache: false

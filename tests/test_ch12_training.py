@@ -44,6 +44,30 @@ def test_training_writes_the_artifacts_and_resumes_exactly(tmp_path, recordings)
     assert np.array_equal(runs.greedy(model)(obs), runs.greedy(T.run_spec(CFG, recordings, 0, full).load())(obs))
 
 
+def test_seeds_train_as_one_population_copied_out_per_stage(tmp_path, recordings):
+    """ch12.seeds train once as one population; each seed's stage copies its run out, the same
+    bytes whichever stage runs first; a seed outside ch12.seeds is an error naming the key."""
+    from selfconf.chapters.ch12.population import train_ch12_member
+    from selfconf.rl.population import COMPLETE
+
+    def params(data_dir):
+        return P.model_copy(update={"data_dir": data_dir, "ch12": with_(CFG, seeds=[0, 1])})
+
+    a1 = train_ch12_member(params(tmp_path / "a"), recordings, 1, progress=False)
+    marker = tmp_path / "a" / "ch12" / ".population" / "drl" / COMPLETE
+    stamp = marker.stat().st_mtime_ns
+    a0 = train_ch12_member(params(tmp_path / "a"), recordings, 0, progress=False)
+    assert marker.stat().st_mtime_ns == stamp  # copied, not trained again
+    b0 = train_ch12_member(params(tmp_path / "b"), recordings, 0, progress=False)
+    assert a0 == T.run_paths(tmp_path / "a", 0)
+    for rel in (WEIGHTS, EPISODES):
+        assert (a0.train / rel).read_bytes() == (b0.train / rel).read_bytes(), rel
+    assert (a0.train / WEIGHTS).read_bytes() != (a1.train / WEIGHTS).read_bytes()  # two members, two agents
+    assert [r["episode"] for r in read_json(a1.train / EPISODES)["episodes"]] == [1, 2, 3]
+    with pytest.raises(KeyError, match="seed 3 is not one of ch12.seeds"):
+        train_ch12_member(params(tmp_path / "a"), recordings, 3, progress=False)
+
+
 def test_training_episode_plays_the_idle_then_a_recorded_segment(recordings):
     env = T.make_training_env(CFG, recordings, seed=3)
     env.reset(seed=5)
