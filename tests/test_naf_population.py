@@ -123,6 +123,32 @@ def test_export_member_acts_loads_and_keeps_its_column(tmp_path):
     assert float(st["step"]) == float(st1["step"])
 
 
+def test_a_single_agents_weights_load_into_one_member(tmp_path):
+    """The inverse of the export: a single agent's weights.npz put into member k (online and
+    target networks, normaliser) makes member k act as that agent; the others keep their weights;
+    a file of another network is an error naming it."""
+    from selfconf.artifacts import ArtifactError
+    from selfconf.rl.training import load_weights, save_weights
+
+    pop = _population(k=3, seed=1).learn(120)
+    donor = _population(k=3, seed=2).learn(120).export_member(0)
+    before = [pop.q_net.member_state(j) for j in range(3)]
+    load_weights(pop, save_weights(donor, tmp_path / "w.npz"), member=1)
+    for net, src in ((pop.q_net, donor.q_net), (pop.q_net_target, donor.q_net_target)):
+        got = net.member_state(1)
+        assert all(th.equal(got[n], t) for n, t in src.state_dict().items())
+    for j in (0, 2):
+        assert all(th.equal(pop.q_net.member_state(j)[n], t) for n, t in before[j].items())
+    obs = np.stack([pop.observation_space.sample() for _ in range(3)])
+    np.testing.assert_allclose(pop.predict(obs, deterministic=True)[0][1],
+                               donor.predict(obs[1:2], deterministic=True)[0][0], atol=1e-6)
+    wide = NAF("MlpPolicy", "Pendulum-v1", seed=0, policy_kwargs={"net_arch": [8, 8]})
+    with pytest.raises(ArtifactError, match=r"wide.npz.*do not fit member 2.*q_net.*do not fit member 2"):
+        load_weights(pop, save_weights(wide, tmp_path / "wide.npz"), member=2)
+    with pytest.raises(IndexError, match="member 3 of a population of 3"):
+        load_weights(pop, tmp_path / "w.npz", member=3)
+
+
 def test_population_is_deterministic_and_members_differ():
     a, b = _population(seed=5).learn(100), _population(seed=5).learn(100)
     for (ka, va), (kb, vb) in zip(a.policy.state_dict().items(), b.policy.state_dict().items()):

@@ -232,6 +232,31 @@ class NAFNetwork(nn.Module):
         return {name: self.member_tensor(name, t, k) for name, t in self.state_dict().items()}
 
     @th.no_grad()
+    def load_member_state(self, k: int, state: dict[str, th.Tensor]) -> None:
+        """Put a single network's ``state_dict`` (K = 1, same arguments) into member ``k``: the
+        inverse of :meth:`member_state`; the other members are left as they are. Raises
+        ``KeyError`` / ``ValueError`` naming the tensors that do not fit."""
+        if self.n_members == 1:
+            raise ValueError("load_member_state needs a population (n_members > 1)")
+        if not 0 <= k < self.n_members:
+            raise IndexError(f"member {k} of a population of {self.n_members}")
+        own = self.state_dict()
+        missing, extra = sorted(set(own) - set(state)), sorted(set(state) - set(own))
+        if missing or extra:
+            raise KeyError(f"a single network's state must have this network's tensors (missing {missing}, unexpected {extra})")
+        bad = [f"{n} {tuple(state[n].shape)} vs {tuple(self.member_tensor(n, t, k).shape)}"
+               for n, t in own.items() if tuple(state[n].shape) != tuple(self.member_tensor(n, t, k).shape)]
+        if bad:
+            raise ValueError(f"tensors that do not fit member {k}: {', '.join(bad)}")
+        for name, t in own.items():
+            module_name, _, attr = name.rpartition(".")
+            src = state[name].to(t.dtype)
+            if module_name and isinstance(self.get_submodule(module_name), EnsembleLinear):
+                (t[k] if attr == "weight" else t[k, 0]).copy_(src.T if attr == "weight" else src)
+            else:
+                t[k].copy_(src)
+
+    @th.no_grad()
     def copy_normalizer_from(self, other: "NAFNetwork") -> None:
         self.obs_mean.copy_(other.obs_mean)
         self.obs_var.copy_(other.obs_var)

@@ -197,13 +197,25 @@ def save_weights(model: NAF, path, member: int | None = None) -> Path:
     return save_npz(path, **policy_state(model, member))
 
 
-def load_weights(model: NAF, path) -> NAF:
-    """Load a ``weights.npz`` into ``model``'s policy, naming the file if it does not fit."""
+def load_weights(model: NAF, path, member: int | None = None) -> NAF:
+    """Load a ``weights.npz`` into ``model``'s policy, naming the file if it does not fit; into a
+    population, a single agent's file goes to ``member`` (the others keep theirs)."""
     path = Path(path)
     if not path.exists():
         raise FileNotFoundError(f"{path}: no such weights file (run the training stage first)")
     with reading(path, "weights file (.npz)"):  # a damaged archive, or arrays that are no tensors
         state = {k: torch.as_tensor(v) for k, v in load_npz(path, "weights file (.npz)").items()}
+    if member is not None:
+        stray = sorted(k for k in state if not k.startswith(("q_net.", "q_net_target.")))
+        if stray:
+            raise ArtifactError(path, f"weights do not fit member {member} (unexpected: {', '.join(stray[:4])})")
+        for prefix, net in (("q_net.", model.q_net), ("q_net_target.", model.q_net_target)):
+            part = {k[len(prefix):]: v for k, v in state.items() if k.startswith(prefix)}
+            try:
+                net.load_member_state(member, part)
+            except (KeyError, ValueError) as exc:
+                raise ArtifactError(path, f"weights do not fit member {member} ({prefix.rstrip('.')}: {exc})") from None
+        return model
     own = model.policy.state_dict()
     missing, extra = sorted(set(own) - set(state)), sorted(set(state) - set(own))
     bad = [k for k in own if k in state and tuple(state[k].shape) != tuple(own[k].shape)]
