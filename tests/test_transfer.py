@@ -69,9 +69,8 @@ def test_transfer_training_through_the_shared_loop(source, tmp_path):
     c = c.model_copy(update={"episodes": 2})
     out = RunPaths(tmp_path, "case4_both", 1, chapter="ch10")
     spec = run_spec(c, out, case="case4")
-    factory, info = T.make_transfer_agent(spec.new_agent, "both", paths.train / WEIGHTS, paths.models / BUFFER,
-                                          learning_starts=0)
-    rows = runs.train(replace(spec, make_model=factory), progress=False)
+    start, info = T.transfer_start("both", paths.train / WEIGHTS, paths.models / BUFFER, learning_starts=0)
+    rows = runs.train(replace(spec, start=start), progress=False)
     assert len(rows) == 2 and info["transitions"] == cfg.episodes * cfg.env.n_steps
     buf = T.read_buffer(out.models / BUFFER)
     assert T.stored(buf) == info["transitions"] + 2 * c.env.n_steps
@@ -117,20 +116,20 @@ def test_the_buffer_must_hold_both_trainings(source):
 def test_modes_and_their_inputs(source):
     cfg, paths = source
     c, env, model = _target(cfg)
-    factory, _ = T.make_transfer_agent(lambda vec: model, "ex_novo")
-    assert factory(None) is model and model.learning_starts == c.naf.learning_starts  # ex novo keeps its warm-up
-    factory, _ = T.make_transfer_agent(lambda vec: model, "model", weights_path=paths.train / WEIGHTS, learning_starts=0)
-    assert factory(None).learning_starts == 0
+    start, _ = T.transfer_start("ex_novo")
+    assert start is None and model.learning_starts == c.naf.learning_starts  # ex novo: nothing to start from
+    start, _ = T.transfer_start("model", weights_path=paths.train / WEIGHTS, learning_starts=0)
+    start(model, None)
+    assert model.learning_starts == 0
     with pytest.raises(ValueError, match="needs the source's replay_buffer.pkl"):
-        T.make_transfer_agent(lambda vec: model, "experience")
+        T.transfer_start("experience")
     with pytest.raises(ValueError, match="transfer mode must be one of"):
-        T.make_transfer_agent(lambda vec: model, "weights")
+        T.transfer_start("weights")
 
 
 def test_new_cases_ex_novo_train_as_their_case_population(tmp_path):
     """Table 10.2's ex-novo runs: a case's seeds train once as one population, each stage copies
-    its run out (the same bytes whichever runs first); a transfer, which starts from its own agent,
-    is refused by the population trainer instead of being trained ex novo."""
+    its run out (the same bytes whichever runs first)."""
     from selfconf.chapters.ch10.population import train_ex_novo_member
     from selfconf.rl.population import COMPLETE
 
@@ -151,7 +150,38 @@ def test_new_cases_ex_novo_train_as_their_case_population(tmp_path):
     assert T.stored(T.read_buffer(a1.models / BUFFER)) == 2 * params(tmp_path).ch9.env.n_steps
     with pytest.raises(KeyError, match="seed 4 is not one of ch10.table_10_2_seeds"):
         train_ex_novo_member(params(tmp_path / "a"), "case6", 4, progress=False)
-    p = params(tmp_path / "c")
-    transfers = [T.run_spec(p, "case6", "case2", "model", s) for s in (0, 1)]
-    with pytest.raises(ValueError, match="case6_from_case2_model_s0.*start from their own agent"):
-        runs.train_together(transfers, tmp_path / "c" / "work")
+
+
+def test_transfers_start_each_member_of_a_population_from_its_own_source(tmp_path):
+    """A population of transfers (the seeds of one mode): member k's network starts as source
+    run k's, its buffer column holds source k's transitions, the warm-up is the transfer's; the
+    population then trains through the shared loop, member k's buffer keeping its source first."""
+    p = parse_params(merge(smoke_params_dict(), {"data_dir": str(tmp_path), "ch9": {"episodes": 2, "seeds": [0, 1]},
+                                                 "ch10": {"seeds": [0, 1]}}))
+    sources = [RunPaths(tmp_path, "case2", s) for s in (0, 1)]
+    for src in sources:
+        runs.train(run_spec(p.ch9, src), progress=False)
+    specs = [T.run_spec(p, "case6", "case2", "both", s) for s in (0, 1)]
+    from selfconf.rl.training import MemberVecEnv, load_weights
+
+    pop = make_naf(specs[0].naf, MemberVecEnv([lambda s=s: s.make_env(s.seed) for s in specs]), 0, member_seeds=[0, 1])
+    for k, s in enumerate(specs):
+        s.start(pop, k)
+    assert pop.learning_starts == 2 * p.ch10.learning_starts_after_transfer
+    n = p.ch9.episodes * p.ch9.env.n_steps
+    for k, src in enumerate(sources):
+        single = load_weights(make_naf(p.ch9.naf, make_gym(p.ch9, p.ch9.cases["case2"], k), k), src.train / WEIGHTS)
+        assert all(torch.equal(pop.q_net.member_state(k)[name], t) for name, t in single.q_net.state_dict().items())
+        buf = T.read_buffer(src.models / BUFFER)
+        np.testing.assert_array_equal(pop.replay_buffer.observations[:n, k], buf.observations[:n, 0])
+    assert pop.replay_buffer.pos == n
+    with pytest.raises(ValueError, match="into 2 member.*needs a member to fill"):
+        T.transfer_experience(pop, sources[0].models / BUFFER)
+    work = tmp_path / "pop"
+    members = [s.member(work / s.paths.name / "train", work / s.paths.name / "models") for s in specs]
+    rows = runs.train_together(specs, work / ".resume", members, progress=False)
+    assert [len(r) for r in rows] == [2, 2]
+    for k, s in enumerate(specs):
+        buf = T.read_buffer(work / s.paths.name / "models" / BUFFER)
+        assert T.stored(buf) == n + 2 * p.ch9.env.n_steps
+        np.testing.assert_array_equal(buf.observations[:n, 0], T.read_buffer(sources[k].models / BUFFER).observations[:n, 0])

@@ -62,8 +62,11 @@ class RunSpec:
     resume_every: int
     desc: str
     stats: Callable[[], EpisodeStats] = ReachingStats
-    #: vec env -> the agent to train, when it is not a fresh ``make_naf(naf, vec, seed)`` (a transfer).
+    #: vec env -> the agent to train, when it is not a fresh ``make_naf(naf, vec, seed)``.
     make_model: Callable[[Any], NAF] | None = field(default=None, compare=False)
+    #: The training's starting point (a transfer, Chapter 10): ``start(agent, member)`` prepares the
+    #: new agent (``member`` None) or member ``member`` of a population before it learns.
+    start: Callable[[NAF, int | None], None] | None = field(default=None, compare=False)
 
     @property
     def key(self) -> str:
@@ -72,7 +75,10 @@ class RunSpec:
                             "n_steps": self.n_steps})
 
     def new_agent(self, vec) -> NAF:
-        return make_naf(self.naf, vec, self.seed) if self.make_model is None else self.make_model(vec)
+        model = make_naf(self.naf, vec, self.seed) if self.make_model is None else self.make_model(vec)
+        if self.start is not None:
+            self.start(model, None)
+        return model
 
     def load(self, weights=None) -> NAF:
         """This run's agent holding ``weights`` (default: the run's own ``weights.npz``)."""
@@ -127,13 +133,20 @@ def train_together(specs: list[RunSpec], work_dir, members: list[Member] | None 
     first = specs[0]
     if any((s.naf, s.episodes, s.n_steps) != (first.naf, first.episodes, first.n_steps) for s in specs):
         raise ValueError("a population's members must share their NAF settings and budget")
-    if any(s.make_model is not None for s in specs):  # e.g. a transfer's start (Chapter 10)
+    if any(s.make_model is not None for s in specs):
         raise ValueError(f"a population builds its members' agents itself: {[s.paths.name for s in specs if s.make_model]} "
-                         "start from their own agent (make_model), which train() trains alone")
+                         "bring their own agent (make_model), which train() trains alone")
     seeds = [s.seed for s in specs]
+
+    def population(vec) -> NAF:
+        model = make_naf(first.naf, vec, seeds[0], member_seeds=seeds if len(seeds) > 1 else None)
+        for k, s in enumerate(specs):  # each member's own start (a transfer into its network and column)
+            if s.start is not None:
+                s.start(model, k if len(specs) > 1 else None)
+        return model
+
     return train_population(
-        members or [s.member() for s in specs],
-        lambda vec: make_naf(first.naf, vec, seeds[0], member_seeds=seeds if len(seeds) > 1 else None),
+        members or [s.member() for s in specs], population,
         population_key(specs), episodes=first.episodes, n_steps=first.n_steps, work_dir=work_dir,
         checkpoint_every=first.checkpoint_every, resume_every=first.resume_every, progress=progress,
         stop_after=stop_after, desc=desc, diagnostics=diagnostics)

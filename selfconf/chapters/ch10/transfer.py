@@ -12,7 +12,8 @@ naming both shapes; a missing or unreadable source file stops with an error nami
 Nothing here ever falls back to an ex-novo training.
 
 ``learn()`` restarts SB3's step counter, so ``learning_starts`` (the uniform-random warm-up) would
-run again after a transfer: the caller chooses it deliberately (:func:`make_transfer_agent`).
+run again after a transfer: the caller chooses it deliberately (:func:`transfer_start`). Into a
+population (``NAF(n_members=K)``), member k's transfer fills its own network and buffer column.
 """
 
 from __future__ import annotations
@@ -70,59 +71,71 @@ def stored(buf: ReplayBuffer) -> int:
     return buf.buffer_size if buf.full else buf.pos
 
 
-def transfer_experience(model: NAF, buffer_path) -> int:
+def transfer_experience(model: NAF, buffer_path, member: int | None = None) -> int:
     """Prefill ``model``'s replay buffer with every transition of ``buffer_path``; returns how many.
 
     The target buffer must have room for the source's transitions plus the new training's (its
     ``buffer_size`` is the caller's choice); the copy keeps the source's order, and the new
-    transitions follow."""
+    transitions follow. Into a population (``NAF(n_members=K)``) the source goes to ``member``'s
+    column; every member's source must hold as many transitions, and all columns are filled before
+    the training stores anything."""
     src = read_buffer(buffer_path)
     check_spaces(src, model, buffer_path)
     dst = model.replay_buffer
-    if src.n_envs != 1 or dst.n_envs != 1:
-        raise ValueError(f"{buffer_path}: experience transfer needs single-environment buffers "
-                         f"(source {src.n_envs}, target {dst.n_envs})")
+    if src.n_envs != 1:
+        raise ValueError(f"{buffer_path}: experience transfer needs a single-environment source buffer "
+                         f"(it has {src.n_envs})")
+    if (member is None) != (model.n_members == 1) or dst.n_envs != model.n_members:
+        raise ValueError(f"{buffer_path}: experience transfer into {model.n_members} member(s) needs "
+                         f"{'a member' if member is None else 'no member'} to fill ({dst.n_envs} buffer columns)")
+    if member is not None and not 0 <= member < model.n_members:
+        raise IndexError(f"member {member} of a population of {model.n_members}")
     n = stored(src)
-    if stored(dst) != 0:
-        raise ValueError("experience transfer must happen before the target training stores anything")
+    held = stored(dst)
+    if held != 0 and (member is None or held != n):
+        raise ValueError(f"{buffer_path}: experience transfer must happen before the target training stores anything"
+                         + ("" if member is None else f" (the buffer holds {held}; this source has {n}, and every "
+                                                       "member's source must hold as many)"))
     if n >= dst.buffer_size:
         raise ValueError(f"{buffer_path}: {n} source transitions leave no room in a buffer of {dst.buffer_size}")
     order = np.arange(n) if not src.full else (np.arange(n) + src.pos) % n  # oldest first
+    col = 0 if member is None else member
     for name in ("observations", "next_observations", "actions", "rewards", "dones", "timeouts"):
-        getattr(dst, name)[:n] = getattr(src, name)[order]
+        getattr(dst, name)[:n, col] = getattr(src, name)[order, 0]
     dst.pos, dst.full = n, False
     return n
 
 
-def transfer_model(model: NAF, weights_path) -> NAF:
+def transfer_model(model: NAF, weights_path, member: int | None = None) -> NAF:
     """Start ``model``'s Q network (online and target) and normaliser from ``weights_path``
-    (:func:`selfconf.rl.training.load_weights` names the file and any tensor that does not fit)."""
-    return load_weights(model, weights_path)
+    (:func:`selfconf.rl.training.load_weights` names the file and any tensor that does not fit);
+    into a population, ``member``'s."""
+    return load_weights(model, weights_path, member=member)
 
 
-def make_transfer_agent(make_agent, mode: str, weights_path=None, buffer_path=None, learning_starts: int = 0):
-    """Wrap ``make_agent(vec_env) -> NAF`` so that the new agent gets ``mode``'s transfer; with a
-    transfer, ``learning_starts`` replaces the agent's warm-up (learn() restarts its counter).
-    Returns ``(factory, info)``; ``info`` receives how many transitions were transferred."""
+def transfer_start(mode: str, weights_path=None, buffer_path=None, learning_starts: int = 0):
+    """``mode``'s transfer as a training's start (:attr:`selfconf.rl.runs.RunSpec.start`):
+    ``start(model, member)`` transfers into the new agent (``member`` None) or member ``member``
+    of a population, and ``learning_starts`` (per member) replaces the agent's warm-up (learn()
+    restarts its counter). Returns ``(start, info)``; ``info`` receives how many transitions were
+    transferred (None for ``ex_novo``: nothing to start from)."""
     _check_mode(mode)
+    if mode == "ex_novo":
+        return None, {"mode": mode, "transitions": 0}
     if uses_model(mode) and weights_path is None:
         raise ValueError(f"transfer mode {mode!r} needs the source's weights.npz")
     if uses_experience(mode) and buffer_path is None:
         raise ValueError(f"transfer mode {mode!r} needs the source's replay_buffer.pkl")
     info: dict = {"mode": mode, "transitions": 0}
 
-    def factory(vec) -> NAF:
-        model = make_agent(vec)
-        if mode == "ex_novo":
-            return model
+    def start(model: NAF, member: int | None) -> None:
         if uses_model(mode):
-            transfer_model(model, weights_path)
+            transfer_model(model, weights_path, member)
         if uses_experience(mode):
-            info["transitions"] = transfer_experience(model, buffer_path)
-        model.learning_starts = int(learning_starts)
-        return model
+            info["transitions"] = transfer_experience(model, buffer_path, member)
+        model.learning_starts = int(learning_starts) * model.n_members  # SB3 counts every member's steps
 
-    return factory, info
+    return start, info
 
 
 # ------------------------------------------------------------------------------------------------
@@ -184,12 +197,11 @@ def run_spec(p, target: str, source: str | None, mode: str, seed: int):
     base = ch9_spec(cfg, out, case=target, stage=stage)
     ls = p.ch10.learning_starts_after_transfer
     if source is None:
-        factory = base.make_model  # ex novo: Chapter 9's own agent (so it can join a population)
+        start, _ = transfer_start(mode)
     else:
         src = RunPaths(Path(p.data_dir), source, seed)
-        factory, _ = make_transfer_agent(base.new_agent, mode, src.train / "weights.npz",
-                                         src.models / "replay_buffer.pkl", learning_starts=ls)
-    return replace(base, make_model=factory,
+        start, _ = transfer_start(mode, src.train / "weights.npz", src.models / "replay_buffer.pkl", learning_starts=ls)
+    return replace(base, start=start,
                    shaping={**base.shaping, "source": source, "mode": mode, "learning_starts_after_transfer": ls},
                    meta={"case": target, "seed": seed, "source": source, "mode": mode},
                    desc=f"{target} {'ex novo' if source is None else f'from {source} ({mode})'} seed {seed}")
