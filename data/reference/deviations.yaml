@@ -260,7 +260,7 @@
 - id: D12.7
   topic: Trainings behind Chapter 12
   thesis: "One training of 700 episodes; its agent is tested and used in the experiments."
-  choice: "Two trainings (seeds 0 and 1), both tested on the 500 test trajectories (C12.test pools them); the experiments of Sec 12.5 use the seed-0 agent (ch12.eval.experiment_seed)."
+  choice: "Two trainings (seeds 0 and 1), trained as one population (NAF(n_members=2): independent agents in lockstep, equal in distribution to single trainings, not bit-equal to them), both tested on the 500 test trajectories (C12.test pools them); the experiments of Sec 12.5 use the seed-0 agent (ch12.eval.experiment_seed)."
   params: [ch12.seeds, ch12.eval.experiment_seed]
 - id: D11.1
   topic: Simulator, planner and time law (Sec 11.4.1)
