@@ -3,8 +3,9 @@ is trained as part of its case's population over ``ch10.table_10_2_seeds``
 (:mod:`selfconf.rl.population`: the cache ``<data_dir>/ch10/.population/<case>_ex_novo/``, trained
 once whichever member's stage runs first), as Chapter 9's case's seeds are.
 
-The transfer runs are not grouped yet: each member would need its own source weights and its own
-pre-filled buffer column (their sources are Chapter 9's runs of the same seed)."""
+The transfer runs are not grouped yet: ``RunSpec.start`` can already start each member from its own
+source (:func:`selfconf.chapters.ch10.transfer.transfer_start`), but their re-run needs Chapter 9's
+replay buffers from the DVC cache."""
 
 from __future__ import annotations
 
