@@ -3,6 +3,7 @@ batched ``dvc commit`` that also works where a stage's DVC-cached outputs are ab
 
     python pipeline/relock.py --check   # what would be recorded, and what is refused (exit 1 if any)
     python pipeline/relock.py           # record them: one rewrite of dvc.lock, in dvc.yaml's order
+    python pipeline/relock.py 'ch10_ex_novo'   # only these stages (names, members or shell patterns)
 
 A refactor that keeps every output's bytes still makes each stage that lists the moved code stale.
 First prove the outputs unchanged (docs/architecture.md: the stages at smoke budgets, old code and
@@ -21,6 +22,7 @@ without the cache) are left as dvc.lock records them, as ``dvc repro --allow-mis
 from __future__ import annotations
 
 import argparse
+import fnmatch
 import sys
 from pathlib import Path
 
@@ -55,15 +57,22 @@ def _refusal(stage, root: Path) -> str | None:
     return None
 
 
-def plan(repo, root: Path) -> tuple[list, dict[str, str]]:
-    """(stale stages that may be recorded, {address: why not} for those that may not)."""
+def _named(address: str, targets) -> bool:
+    """Whether stage ``address`` (``name`` or ``name@member``) is one of ``targets`` (all when empty)."""
+    return not targets or any(fnmatch.fnmatchcase(address, t) or fnmatch.fnmatchcase(address.split("@")[0], t)
+                              for t in targets)
+
+
+def plan(repo, root: Path, targets=()) -> tuple[list, dict[str, str]]:
+    """(stale stages that may be recorded, {address: why not} for those that may not), among
+    ``targets`` (every stage when empty)."""
     import yaml
 
     lock = Path(root) / "dvc.lock"
     recorded = set((yaml.safe_load(lock.read_text()) or {}).get("stages", {})) if lock.is_file() else set()
     ok, refused = [], {}
     for stage in repo.index.stages:
-        if not stage.cmd:
+        if not stage.cmd or not _named(stage.addressing, targets):
             continue
         if stage.addressing not in recorded:
             refused[stage.addressing] = "never recorded in dvc.lock: run it"
@@ -78,7 +87,7 @@ def plan(repo, root: Path) -> tuple[list, dict[str, str]]:
     return ok, refused
 
 
-def relock(root: Path = Path("."), check: bool = False) -> int:
+def relock(root: Path = Path("."), check: bool = False, targets=()) -> int:
     from dvc.repo import Repo
 
     sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -87,7 +96,7 @@ def relock(root: Path = Path("."), check: bool = False) -> int:
     root = Path(root)
     repo = Repo(str(root))
     with repo.lock:
-        ok, refused = plan(repo, root)
+        ok, refused = plan(repo, root, targets)
         for address, why in refused.items():
             print(f"refused {address}: {why}")
         if refused:
@@ -110,8 +119,9 @@ def relock(root: Path = Path("."), check: bool = False) -> int:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="list what would be recorded; change nothing")
+    ap.add_argument("targets", nargs="*", help="only these stages (names, members or shell patterns); default all")
     args = ap.parse_args(argv)
-    return relock(Path("."), check=args.check)
+    return relock(Path("."), check=args.check, targets=args.targets)
 
 
 if __name__ == "__main__":

@@ -106,3 +106,15 @@ def test_what_may_have_changed_an_output_is_refused(project, change, why):
     proc = _relock(project)
     assert proc.returncode == 1 and why in proc.stdout and "nothing recorded" in proc.stdout, proc.stdout
     assert (project / "dvc.lock").read_text() == lock
+
+
+def test_targets_limit_what_is_recorded_and_refused(project):
+    """Named stages only: the others, stale or refused, are neither recorded nor in the way."""
+    (project / "selfconf" / "helper.py").write_text("def value(n):\n    return n * 10\n")  # code: recordable
+    (project / "out2.txt").write_text("0")  # make@2 would be refused
+    assert _relock(project).returncode == 1
+    done = _relock(project, "make@1")
+    assert done.returncode == 0 and "record make@1" in done.stdout and "make@2" not in done.stdout, done.stdout
+    status = _status(project)
+    assert "make@2" in status and "make@1" not in status
+    assert _relock(project, "make").returncode == 1  # a stage name covers its members

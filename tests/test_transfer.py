@@ -185,3 +185,42 @@ def test_transfers_start_each_member_of_a_population_from_its_own_source(tmp_pat
         buf = T.read_buffer(work / s.paths.name / "models" / BUFFER)
         assert T.stored(buf) == n + 2 * p.ch9.env.n_steps
         np.testing.assert_array_equal(buf.observations[:n, 0], T.read_buffer(sources[k].models / BUFFER).observations[:n, 0])
+
+
+def test_transfer_stages_train_a_population_keyed_by_their_sources(tmp_path):
+    """Through the stages' code path (population.train_run): a (case, mode)'s seeds train once as
+    one population and each stage copies its run out; a source whose bytes change trains the
+    population again, and member 0's artifacts do not change when only member 1's source did
+    (the members never mix: why each stage depends on its own source only)."""
+    import shutil
+
+    from selfconf.chapters.ch10.population import train_run
+    from selfconf.rl.population import COMPLETE
+
+    p = parse_params(merge(smoke_params_dict(), {"data_dir": str(tmp_path), "ch9": {"episodes": 2, "seeds": [0, 1]},
+                                                 "ch10": {"seeds": [0, 1], "table_10_2_seeds": [0, 1]}}))
+    sources = [RunPaths(tmp_path, "case2", s) for s in (0, 1)]
+    with pytest.raises(FileNotFoundError, match="case2_s0/weights.npz.*train the source run first"):
+        train_run(p, "case6", "case2", "both", 0, progress=False)
+    for src in sources:
+        runs.train(run_spec(p.ch9, src), progress=False)
+    marker = tmp_path / "ch10" / ".population" / "case6_from_case2_both" / COMPLETE
+    r1 = train_run(p, "case6", "case2", "both", 1, progress=False)
+    stamp = marker.stat().st_mtime_ns
+    r0 = train_run(p, "case6", "case2", "both", 0, progress=False)
+    assert marker.stat().st_mtime_ns == stamp  # copied out, not trained again
+    before = {r: (r.train / WEIGHTS).read_bytes() for r in (r0, r1)}
+    assert before[r0] != before[r1]
+    n = p.ch9.episodes * p.ch9.env.n_steps
+    for k, r in enumerate((r0, r1)):  # each member's buffer starts with its own source's transitions
+        np.testing.assert_array_equal(T.read_buffer(r.models / BUFFER).observations[:n, 0],
+                                      T.read_buffer(sources[k].models / BUFFER).observations[:n, 0])
+    # source 1 replaced by a copy of source 0: the population is trained again, member 0 is unchanged
+    for sub in ("train", "models"):
+        shutil.rmtree(getattr(sources[1], sub))
+        shutil.copytree(getattr(sources[0], sub), getattr(sources[1], sub))
+    train_run(p, "case6", "case2", "both", 1, progress=False)
+    assert marker.stat().st_mtime_ns != stamp
+    assert (r1.train / WEIGHTS).read_bytes() != before[r1]
+    train_run(p, "case6", "case2", "both", 0, progress=False)
+    assert (r0.train / WEIGHTS).read_bytes() == before[r0]

@@ -29,6 +29,7 @@ from typing import Any, Callable
 import gymnasium as gym
 import numpy as np
 
+from selfconf.artifacts import _md5
 from selfconf.config import NAFCfg
 from selfconf.rl.naf import NAF
 from selfconf.rl.training import (WEIGHTS, EpisodeStats, Member, ReachingStats, RunPaths, load_weights, make_naf,
@@ -67,12 +68,21 @@ class RunSpec:
     #: The training's starting point (a transfer, Chapter 10): ``start(agent, member)`` prepares the
     #: new agent (``member`` None) or member ``member`` of a population before it learns.
     start: Callable[[NAF, int | None], None] | None = field(default=None, compare=False)
+    #: The files ``start`` reads (a transfer's source weights and replay buffer): their bytes enter
+    #: :attr:`key`, so a population cache or resume state made from another source is not reused.
+    inputs: tuple[Path, ...] = ()
 
     @property
     def key(self) -> str:
-        """The resume guard: a hash of everything that shapes this training."""
-        return shaping_key({**self.shaping, "naf": self.naf, "seed": self.seed, "episodes": self.episodes,
-                            "n_steps": self.n_steps})
+        """The resume guard: a hash of everything that shapes this training (with ``inputs``,
+        their md5s: a missing input is an error naming it and the stage that makes it)."""
+        parts = {**self.shaping, "naf": self.naf, "seed": self.seed, "episodes": self.episodes, "n_steps": self.n_steps}
+        if self.inputs:
+            missing = [str(f) for f in self.inputs if not Path(f).is_file()]
+            if missing:
+                raise FileNotFoundError(f"{self.paths.name}: its start needs {', '.join(missing)} (train the source run first)")
+            parts["inputs"] = {str(f): _md5(Path(f)) for f in self.inputs}
+        return shaping_key(parts)
 
     def new_agent(self, vec) -> NAF:
         model = make_naf(self.naf, vec, self.seed) if self.make_model is None else self.make_model(vec)

@@ -196,12 +196,15 @@ def run_spec(p, target: str, source: str | None, mode: str, seed: int):
     stage = "ch10_ex_novo" if source is None else "ch10_transfer" if target in p.ch9.cases else "ch10_scalability"
     base = ch9_spec(cfg, out, case=target, stage=stage)
     ls = p.ch10.learning_starts_after_transfer
+    inputs: tuple[Path, ...] = ()
     if source is None:
         start, _ = transfer_start(mode)
     else:
         src = RunPaths(Path(p.data_dir), source, seed)
-        start, _ = transfer_start(mode, src.train / "weights.npz", src.models / "replay_buffer.pkl", learning_starts=ls)
-    return replace(base, start=start,
+        weights, buffer = src.train / "weights.npz", src.models / "replay_buffer.pkl"
+        start, _ = transfer_start(mode, weights, buffer, learning_starts=ls)
+        inputs = (*((weights,) if uses_model(mode) else ()), *((buffer,) if uses_experience(mode) else ()))
+    return replace(base, start=start, inputs=inputs,
                    shaping={**base.shaping, "source": source, "mode": mode, "learning_starts_after_transfer": ls},
                    meta={"case": target, "seed": seed, "source": source, "mode": mode},
                    desc=f"{target} {'ex novo' if source is None else f'from {source} ({mode})'} seed {seed}")
