@@ -689,7 +689,7 @@ stages:
           cache: false
 
   ch10_transfer:
-    meta: {training: true, population: true}   # a mode's seeds train as one population
+    meta: {training: true}
     matrix:
       mode: ${ch10.table_10_1.modes}
       seed: ${ch10.seeds}
@@ -697,7 +697,7 @@ stages:
     deps:
       - pipeline/ch10_transfer.py
       - pipeline/_run_args.py
-      - ${data_dir}/ch9/train      # every seed's source run: the mode's population starts member k from source k
+      - ${data_dir}/ch9/train/${ch10.table_10_1.source}_s${item.seed}
       - ${data_dir}/ch9/models/${ch10.table_10_1.source}_s${item.seed}
       - selfconf/chapters/ch10/transfer.py
       - selfconf/rl/naf.py
@@ -723,8 +723,6 @@ stages:
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch09/__init__.py
       - selfconf/chapters/ch10/__init__.py
-      - selfconf/chapters/ch10/population.py
-      - selfconf/rl/population.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -738,7 +736,6 @@ stages:
       - ch10.learning_starts_after_transfer
       - ch10.experience_buffer_size
       - ch10.table_10_1
-      - ch10.seeds                 # the population
     outs:
       - ${data_dir}/ch10/train/${ch10.table_10_1.target}_from_${ch10.table_10_1.source}_${item.mode}_s${item.seed}:
           cache: false
@@ -796,7 +793,7 @@ stages:
       - ${data_dir}/ch10/models/${item.run.case}_ex_novo_s${item.seed}
 
   ch10_scalability:
-    meta: {training: true, population: true}   # a (case, mode)'s seeds train as one population
+    meta: {training: true}
     matrix:
       run: ${ch10.table_10_2}
       mode: ${ch10.table_10_2_modes}
@@ -804,7 +801,7 @@ stages:
     cmd: python pipeline/ch10_scalability.py --case ${item.run.case} --mode ${item.mode} --seed ${item.seed}
     deps:
       - pipeline/ch10_scalability.py
-      - ${data_dir}/ch9/train      # every seed's source run: the population starts member k from source k
+      - ${data_dir}/ch9/train/${item.run.source}_s${item.seed}
       - ${data_dir}/ch9/models/${item.run.source}_s${item.seed}
       - selfconf/chapters/ch10/transfer.py
       - selfconf/rl/naf.py
@@ -830,8 +827,6 @@ stages:
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch09/__init__.py
       - selfconf/chapters/ch10/__init__.py
-      - selfconf/chapters/ch10/population.py
-      - selfconf/rl/population.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -844,8 +839,6 @@ stages:
       - ch9.cases.${item.run.source}
       - ch10.learning_starts_after_transfer
       - ch10.experience_buffer_size
-      - ch10.table_10_2            # the case's source
-      - ch10.table_10_2_seeds      # the population
     outs:
       - ${data_dir}/ch10/train/${item.run.case}_from_${item.run.source}_${item.mode}_s${item.seed}:
           cache: false

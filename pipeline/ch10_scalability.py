@@ -4,18 +4,17 @@
 
 ``model`` / ``experience`` start from run ``<source>_s<seed>`` of Chapter 9, ``source`` being the
 case's entry of ``ch10.table_10_2``; the ex-novo runs are ``pipeline/ch10_ex_novo.py``'s. Writes
-``<data_dir>/ch10/train/<run>/`` and ``models/<run>/`` as a Chapter 9 training. The run is trained in its (case, mode)'s population over
-``ch10.table_10_2_seeds`` (each member from its own source, ``selfconf.chapters.ch10.population``).
+``<data_dir>/ch10/train/<run>/`` and ``models/<run>/`` as a Chapter 9 training.
 """
 
 from __future__ import annotations
 
 import argparse
 
-from selfconf.chapters.ch10.population import train_run
-from selfconf.chapters.ch10.transfer import source_of
+from selfconf.chapters.ch10.transfer import run_spec, source_of
 from selfconf.config import load_params
 from selfconf.errors import run_main
+from selfconf.rl import runs
 
 
 def main(argv=None):
@@ -30,7 +29,7 @@ def main(argv=None):
     if args.mode not in p.ch10.table_10_2_modes:
         hint = " (ex-novo runs: pipeline/ch10_ex_novo.py)" if args.mode == "ex_novo" else ""
         raise SystemExit(f"--mode {args.mode!r} is not one of ch10.table_10_2_modes {list(p.ch10.table_10_2_modes)}{hint}")
-    train_run(p, args.case, source, args.mode, args.seed)
+    runs.train(run_spec(p, args.case, source, args.mode, args.seed))
 
 
 if __name__ == "__main__":

@@ -6,18 +6,15 @@ Trains ``ch10.table_10_1.target`` (Case 4) with ``ch9``'s settings, starting fro
 ``<source>_s<seed>`` of Chapter 9 (Case 3) by model, experience or both; writes
 ``<data_dir>/ch10/train/<target>_from_<source>_<mode>_s<seed>/`` (weights.npz, episodes.json) and
 ``models/`` (model.zip, replay_buffer.pkl); the wall time goes to ``<data_dir>/ch10/timings/``.
-The run is trained in its mode's population (every seed of ``ch10.seeds`` in one process, each
-member from its own source, ``selfconf.chapters.ch10.population``): the first of the mode's stages
-to run trains them all into ``<data_dir>/ch10/.population/<run name>/`` and each stage copies its
-own run out.
 """
 
 from __future__ import annotations
 
 from _run_args import parse_run
 
-from selfconf.chapters.ch10.population import train_run
+from selfconf.chapters.ch10.transfer import run_spec
 from selfconf.errors import run_main
+from selfconf.rl import runs
 
 
 def main(argv=None):
@@ -25,7 +22,7 @@ def main(argv=None):
     t = p.ch10.table_10_1
     if mode not in t.modes:
         raise SystemExit(f"--mode {mode!r} is not one of ch10.table_10_1.modes {list(t.modes)}")
-    train_run(p, t.target, t.source, mode, seed)
+    runs.train(run_spec(p, t.target, t.source, mode, seed))
 
 
 if __name__ == "__main__":

@@ -10,8 +10,10 @@ once whichever member's stage runs first), as Chapter 9's case's seeds are.
 
 Member k's start (:func:`selfconf.chapters.ch10.transfer.transfer_start`) fills its own network and
 replay-buffer column; its results depend on its own source only (the members never mix), so each
-stage depends on its own source, and the population key holds every member's source md5s
-(``RunSpec.inputs``): a population made from another source is trained again."""
+stage may depend on its own source, and the population key holds every member's source md5s
+(``RunSpec.inputs``): a population made from another source is trained again. The pipeline trains
+the ex-novo runs this way; its transfer stages still train one by one (docs/architecture.md says
+what their switch takes)."""
 
 from __future__ import annotations
 
