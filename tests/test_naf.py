@@ -310,6 +310,53 @@ def test_one_agents_minibatch_is_sb3s_sample_bit_for_bit(monkeypatch):
     assert not _pendulum(optimize_memory_usage=True, replay_buffer_kwargs={"handle_timeout_termination": False})._plain_buffer()
 
 
+def test_direct_fused_adam_step_is_torchs_step_bit_for_bit():
+    """NAF calls fused Adam's kernels itself (NAF._step_optimizer): the run equals one through
+    ``optimizer.step()`` (forced by a step hook, which the direct call honours by stepping aside),
+    parameters and Adam's moments and step counts bit for bit, for one agent and a population."""
+
+    def run(env, standard: bool, **kw):
+        model = NAF("MlpPolicy", env, seed=6, learning_starts=50, batch_size=32, policy_kwargs=TINY, **kw)
+        opt, calls, steps = model.policy.optimizer, [], []
+        if standard:
+            opt.register_step_post_hook(lambda *a: calls.append(1))
+        torch_step = opt.step
+        opt.step = lambda *a, **k: (steps.append(1), torch_step(*a, **k))[1]
+        model.learn(600)
+        assert len(calls) == (model._n_updates if standard else 0) and model._n_updates > 100
+        assert len(steps) == (model._n_updates if standard else 1)  # direct: step() only creates the state
+        moments = [th.cat([opt.state[p][k].reshape(-1) for p in model.q_net.parameters()])
+                   for k in ("exp_avg", "exp_avg_sq", "step")]
+        return _state(model), moments
+
+    for env, kw in (("Pendulum-v1", {}), (lambda: make_vec_env("Pendulum-v1", n_envs=2, seed=0), {"n_members": 2})):
+        (a, ma), (b, mb) = (run(env() if callable(env) else env, standard, **kw) for standard in (False, True))
+        _assert_same_state(a, b)
+        assert all(th.equal(x, y) for x, y in zip(ma, mb))
+
+
+def test_layers_run_without_module_calls_give_the_modules_bits():
+    """NAFNetwork runs its trunk and head through each layer's forward (no Module.__call__): the
+    outputs and the gradients equal the nn.Sequential calls', for a shared trunk, three trunks and
+    a population."""
+    from selfconf.rl.policies import EnsembleLinear
+
+    for kw, shape in (({}, (64, 4)), ({"shared_trunk": False}, (64, 4)), ({"n_members": 3}, (3, 64, 4))):
+        net = _net(**kw)
+        x = th.randn(*shape)
+        fast = net._head(x)
+        z = net.normalize(x)
+        if net.shared_trunk:
+            ref = net.head(net.trunk(z))
+        else:
+            ref = th.cat([h(t(z)) for t, h in zip(net.trunks, net.heads)], dim=-1)
+        assert th.equal(fast, ref)
+        g_fast = th.autograd.grad(fast.square().sum(), list(net.parameters()))
+        g_ref = th.autograd.grad(ref.square().sum(), list(net.parameters()))
+        assert all(th.equal(a, b) for a, b in zip(g_fast, g_ref))
+        assert any(isinstance(m, EnsembleLinear) for m in net.modules()) == ("n_members" in kw)
+
+
 def test_set_parameters_copies_online_and_target():
     src = _pendulum(seed=1).learn(250)
     assert not th.equal(src.q_net.head.weight, src.q_net_target.head.weight)  # the target lags

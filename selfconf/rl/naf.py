@@ -25,6 +25,7 @@ from stable_baselines3.common.off_policy_algorithm import OffPolicyAlgorithm
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 from torch.nn import functional as F
+from torch.optim import optimizer as torch_optimizer
 
 from selfconf.artifacts import reading, verify_recorded
 from selfconf.rl.noise import DecayingOUNoise
@@ -301,7 +302,7 @@ class NAF(OffPolicyAlgorithm):
             self._zero_grads()
             loss.backward()
             grad_norm = self._clip_grads()
-            self.policy.optimizer.step()
+            self._step_optimizer()
             if self.log_diagnostics:
                 self._add_diagnostics(v, mu, l_mat, target, grad_norm)
             self.soft_update()
@@ -341,6 +342,34 @@ class NAF(OffPolicyAlgorithm):
         return (t(pick(rb.observations)).float(), t(pick(rb.actions)).float(),
                 t(pick(rb.next_observations)).float(), t(dones[..., None]).float(),
                 t(pick(rb.rewards)[..., None]).float())
+
+    def _step_optimizer(self) -> None:
+        """``self.policy.optimizer.step()``. For torch's fused Adam (the policy's default) with
+        nothing hooked on it, its two kernels (``_foreach_add_`` on the step counts, ``_fused_adam_``)
+        are called directly with the arguments ``Adam.step`` passes them: the same bits, without
+        the optimiser's per-call wrapping (about 30 us a step). The first step, which creates
+        Adam's state, and any other optimiser go through ``step()``."""
+        opt = self.policy.optimizer
+        group = opt.param_groups[0]
+        if (type(opt) is not th.optim.Adam or len(opt.param_groups) != 1 or not group["fused"]
+                or any(group[k] for k in ("amsgrad", "maximize", "capturable", "differentiable", "decoupled_weight_decay"))
+                or opt._optimizer_step_pre_hooks or opt._optimizer_step_post_hooks
+                or torch_optimizer._global_optimizer_pre_hooks or torch_optimizer._global_optimizer_post_hooks):
+            opt.step()
+            return
+        params = [p for p in group["params"] if p.grad is not None]
+        states = [opt.state.get(p) for p in params]
+        if not params or not all(states):
+            opt.step()
+            return
+        steps = [st["step"] for st in states]
+        beta1, beta2 = group["betas"]
+        with th.no_grad():
+            th._foreach_add_(steps, 1)
+            th._fused_adam_(params, [p.grad for p in params], [st["exp_avg"] for st in states],
+                            [st["exp_avg_sq"] for st in states], [], steps, amsgrad=False, lr=group["lr"],
+                            beta1=beta1, beta2=beta2, weight_decay=group["weight_decay"], eps=group["eps"],
+                            maximize=False, grad_scale=None, found_inf=None)
 
     def _zero_grads(self) -> None:
         """``optimizer.zero_grad(set_to_none=True)`` on the one parameter list the optimiser holds,
@@ -387,7 +416,7 @@ class NAF(OffPolicyAlgorithm):
             self._zero_grads()
             member_loss.sum().backward()
             grad_norm = self._clip_member_grads()
-            self.policy.optimizer.step()
+            self._step_optimizer()
             if self.log_diagnostics:
                 self._add_diagnostics(v, mu, l_mat, target, grad_norm)
             self.soft_update()

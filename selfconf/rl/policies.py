@@ -48,6 +48,15 @@ class EnsembleLinear(nn.Module):
         return self.weight[k].T, self.bias[k, 0]
 
 
+def _through(layers: nn.Sequential, x: th.Tensor) -> th.Tensor:
+    """``layers(x)``, each layer's ``forward`` called directly: the same kernels, so the same bits,
+    without ``Module.__call__``'s hook dispatch (about 1.5 us a layer, 17 layers a training step).
+    Forward hooks on these layers are not run (as for the head's rows, :func:`_columns`)."""
+    for layer in layers:
+        x = layer.forward(x)
+    return x
+
+
 def _columns(layer: nn.Module, x: th.Tensor, cols: slice) -> th.Tensor:
     if isinstance(layer, EnsembleLinear):
         return layer.columns(x, cols)
@@ -266,16 +275,16 @@ class NAFNetwork(nn.Module):
     def _head(self, obs: th.Tensor) -> th.Tensor:
         x = self.normalize(obs)
         if self.shared_trunk:
-            return self.head(self.trunk(x))
-        return th.cat([h(t(x)) for t, h in zip(self.trunks, self.heads)], dim=-1)
+            return self.head.forward(_through(self.trunk, x))
+        return th.cat([h.forward(_through(t, x)) for t, h in zip(self.trunks, self.heads)], dim=-1)
 
     def _part(self, obs: th.Tensor, i: int) -> th.Tensor:
         """Head ``i`` alone (0: V, 1: pre-tanh mu), evaluating only what it needs."""
         x = self.normalize(obs)
         if not self.shared_trunk:
-            return self.heads[i](self.trunks[i](x))
+            return self.heads[i].forward(_through(self.trunks[i], x))
         rows = slice(0, 1) if i == 0 else slice(1, 1 + self.action_dim)
-        return _columns(self.head, self.trunk(x), rows)
+        return _columns(self.head, _through(self.trunk, x), rows)
 
     def l_from_entries(self, z: th.Tensor) -> th.Tensor:
         """Lower-triangular L (B, n, n) from the n(n+1)/2 raw head outputs ``z`` (B, n(n+1)/2)."""
