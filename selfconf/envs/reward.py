@@ -38,10 +38,12 @@ def action_term(u) -> np.ndarray:
 
 
 def obstacle_term(d_obstacle, d_ref: float, p: float):
-    """(d_ref / (d_O + d_ref))^p of (9.9); d_O <= 0 (contact or penetration) gives 1 (a float:
-    Python arithmetic, bit-equal to the array path, as :func:`huber`)."""
+    """(d_ref / (d_O + d_ref))^p of (9.9); d_O <= 0 (contact or penetration) gives 1. A float
+    takes Python arithmetic for the base, and the power through numpy's ufunc on one element, as
+    the array path: on a CPU where numpy's power has a SIMD kernel (AVX-512) it can differ from
+    libm's ``**`` in the last bit, elsewhere both are libm's."""
     if isinstance(d_obstacle, float):
-        return (d_ref / (max(d_obstacle, 0.0) + d_ref)) ** p
+        return float(np.power(np.array([d_ref / (max(d_obstacle, 0.0) + d_ref)]), p)[0])
     d = np.maximum(np.asarray(d_obstacle, dtype=float), 0.0)
     return (d_ref / (d + d_ref)) ** p
 
