@@ -23,6 +23,7 @@ from __future__ import annotations
 import hashlib
 import json
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any, Callable
 
@@ -72,10 +73,11 @@ class RunSpec:
     #: :attr:`key`, so a population cache or resume state made from another source is not reused.
     inputs: tuple[Path, ...] = ()
 
-    @property
+    @cached_property
     def key(self) -> str:
         """The resume guard: a hash of everything that shapes this training (with ``inputs``,
-        their md5s: a missing input is an error naming it and the stage that makes it)."""
+        their md5s: a missing input is an error naming it; computed once per spec, as a population
+        reads it for its cache and again for its resume state)."""
         parts = {**self.shaping, "naf": self.naf, "seed": self.seed, "episodes": self.episodes, "n_steps": self.n_steps}
         if self.inputs:
             missing = [str(f) for f in self.inputs if not Path(f).is_file()]
