@@ -19,7 +19,8 @@ commit`` (which hashes deps and outs exactly as ``dvc repro`` would), every memb
 meanwhile in the same call (:class:`Recorder`: each DVC call parses and rewrites the whole of
 ``dvc.lock``, its main cost here); other stages run through
 ``dvc repro --single-item``. Stages run in dependency order, cheapest ready stage first (so the
-Chapter 2 and 5 stages come before hours of training). Cost estimates come from the wall times
+Chapter 2 and 5 stages come before hours of training); consecutive matrix stages that read none
+of each other's outputs run side by side, their members sharing the jobs (:func:`waves`). Cost estimates come from the wall times
 this runner records (``data/logs/stage_seconds.json``), else from the ones measured for the
 shipped results (``benchmarks/results/stage_seconds.json``). Every stage's own output goes to
 ``data/logs/<stage>.log``. A failed member stops the run after the others finish, with its log
@@ -71,6 +72,8 @@ class Step:
     parallel: bool
     seconds: dict[str, float | None] = field(default_factory=dict)
     outs: dict[str, list[str]] = field(default_factory=dict)  # address -> its outputs (paths)
+    after: frozenset[str] = frozenset()  # the steps of the plan whose outputs it reads
+    population: bool = False  # members train as populations over their seeds (seed-major members)
 
     def estimate(self, jobs: int) -> float | None:
         known = [s for s in self.seconds.values() if s is not None]
@@ -181,7 +184,8 @@ def plan(mode: str, targets: list[str] | None = None) -> tuple[list[Step], list[
         assert not inner, f"members of the matrix stage {u} depend on each other ({sorted(inner)}): run them in order"
     steps = {u: Step(u, _population_order(ms) if _is_population(stages[ms[0]]) else ms, {m: cmds[m] for m in ms},
                      "@" in ms[0],
-                     {m: times.get(m) for m in ms}, {m: outs[m] for m in ms}) for u, ms in units.items()}
+                     {m: times.get(m) for m in ms}, {m: outs[m] for m in ms}, frozenset(unit_deps[u]),
+                     _is_population(stages[ms[0]])) for u, ms in units.items()}
     # Kahn's algorithm, cheapest ready step first (unknown cost last, then dvc.yaml order)
     listed = [_group(a) for a in file_order]
     rank = {u: listed.index(u) for u in units}  # dvc.yaml's order
@@ -271,11 +275,45 @@ def _population_order(addresses: list[str]) -> list[str]:
     true}`` in dvc.yaml; the seed is the matrix's last axis, ``<stage>@<config>-<seed>``) in
     seed-major order, so that the parallel jobs start different populations and the later members
     copy their runs from a finished one (selfconf.rl.population)."""
-    def seed_major(a: str) -> tuple:
-        config, _, seed = a.partition("@")[2].rpartition("-")
-        return int(seed), config
+    return sorted(addresses, key=lambda a: (_seed(a), a.partition("@")[2].rpartition("-")[0]))
 
-    return sorted(addresses, key=seed_major)
+
+def _seed(address: str) -> int:
+    """The seed of a member of a population stage (the matrix's last axis): ``ch9_train@case1-3``
+    -> 3, ``ch12_train@1`` -> 1."""
+    return int(address.partition("@")[2].rpartition("-")[2])
+
+
+def waves(steps: list[Step]) -> list[list[Step]]:
+    """The plan's steps (in its order) cut into waves that run side by side: consecutive matrix
+    steps none of which reads another's outputs. Their members share the jobs, so a step whose
+    last population trains alone leaves no job idle while an independent step waits (Chapter 10's
+    3 transfer populations beside Table 10.2's 6, on 2 cores). A single stage (``dvc repro
+    --single-item``, which holds DVC's lock while it runs) is a wave of its own."""
+    out: list[list[Step]] = []
+    for step in steps:
+        last = out[-1] if out else None
+        if last and step.parallel and last[0].parallel and not step.after & {s.name for s in last}:
+            last.append(step)
+        else:
+            out.append([step])
+    return out
+
+
+def wave_order(members: list[tuple[Step, str]]) -> list[tuple[Step, str]]:
+    """A wave's members in the order they start: round by round over its steps, round k holding
+    each population step's members of its k-th seed (``<stage>@<config>-<seed>``) and round 0
+    every member of a step that trains no populations. So the jobs start every population of the
+    wave before a member that only waits for its population and copies its run out."""
+    steps = list(dict.fromkeys(step.name for step, _ in members))
+    seeds = {step.name: sorted({_seed(m) for m in step.members}) for step, _ in members if step.population}
+
+    def rank(item: tuple[int, tuple[Step, str]]) -> tuple[int, int, int]:
+        pos, (step, a) = item
+        rnd = seeds[step.name].index(_seed(a)) if step.population else 0
+        return rnd, steps.index(step.name), pos
+
+    return [m for _, m in sorted(enumerate(members), key=rank)]
 
 
 def _some(items: list[str], n: int) -> str:
@@ -454,35 +492,43 @@ class Runner:
             self.bar.update(round(est if est is not None else self.default))
         return address, rc
 
-    def _describe(self, i: int, step: Step) -> None:
-        self.bar.set_description_str(f"stage {i}/{len(self.steps)} {step.name} · runs {self.done_runs}/{self.total_runs}")
+    def _describe(self, i: int, wave: list[Step]) -> None:
+        at = f"{i}" if len(wave) == 1 else f"{i}-{i + len(wave) - 1}"
+        names = " + ".join(s.name for s in wave)
+        self.bar.set_description_str(f"stage {at}/{len(self.steps)} {names} · runs {self.done_runs}/{self.total_runs}")
 
     def run(self) -> list[str]:
-        """Run every step in order; the members that failed (the run stops after their step).
-        Ctrl-C stops the workers' processes and raises :class:`Interrupted`."""
-        for i, step in enumerate(self.steps, 1):
-            todo = step.members if self.force else _still_outdated(step.members)
-            self._describe(i, step)
-            skipped = [m for m in step.members if m not in todo]
+        """Run every step in order, the steps of a wave (:func:`waves`) side by side; the members
+        that failed (the run stops after their wave). Ctrl-C stops the workers' processes and
+        raises :class:`Interrupted`."""
+        i = 1
+        for wave in waves(self.steps):
+            members = [(step, a) for step in wave for a in step.members]
+            addresses = [a for _, a in members]
+            outdated = set(addresses if self.force else _still_outdated(addresses))
+            todo = wave_order([(step, a) for step, a in members if a in outdated])
+            self._describe(i, wave)
+            skipped = [(step, a) for step, a in members if a not in outdated]
             self.done_runs += len(skipped)
-            self.bar.update(round(sum(step.seconds[m] if step.seconds[m] is not None else self.default for m in skipped)))
-            if not todo:
-                continue
-            pool = ThreadPoolExecutor(max_workers=self.jobs if step.parallel else 1)  # threads only wait on processes
-            futures = [pool.submit(self.run_member, step, a) for a in todo]
-            try:
-                results = []
-                for f in futures:
-                    results.append(f.result())
-                    self._describe(i, step)
-            except (KeyboardInterrupt, Interrupted):
-                self.stop()
-                pool.shutdown(wait=True, cancel_futures=True)
-                raise Interrupted from None
-            pool.shutdown()
-            failed = [a for a, rc in results if rc] + [a for a in self.recorder.failed if a in todo]
-            if failed:
-                return failed
+            self.bar.update(round(sum(step.seconds[a] if step.seconds[a] is not None else self.default for step, a in skipped)))
+            if todo:
+                pool = ThreadPoolExecutor(max_workers=self.jobs if wave[0].parallel else 1)  # threads only wait on processes
+                futures = [pool.submit(self.run_member, step, a) for step, a in todo]
+                try:
+                    results = []
+                    for f in futures:
+                        results.append(f.result())
+                        self._describe(i, wave)
+                except (KeyboardInterrupt, Interrupted):
+                    self.stop()
+                    pool.shutdown(wait=True, cancel_futures=True)
+                    raise Interrupted from None
+                pool.shutdown()
+                ran = {a for _, a in todo}
+                failed = [a for a, rc in results if rc] + [a for a in self.recorder.failed if a in ran]
+                if failed:
+                    return failed
+            i += len(wave)
         self.bar.set_description_str(f"stage {len(self.steps)}/{len(self.steps)} · runs {self.total_runs}/{self.total_runs}")
         return []
 

@@ -290,3 +290,61 @@ def test_population_members_run_seed_major():
     marked = {name for name, st in stages.items() if (st.get("meta") or {}).get("population")}
     assert marked == {"ch6_train", "ch9_train", "ch10_ex_novo", "ch12_train"}
     assert all(list(stages[name]["matrix"])[-1] == "seed" for name in marked)
+
+
+def test_independent_matrix_stages_share_the_jobs(tmp_path, monkeypatch):
+    # consecutive matrix steps that read none of each other's outputs run as one wave: a job
+    # freed by one step's last run starts the other step's runs (Chapter 10: 3 transfer
+    # populations beside Table 10.2's 6 on 2 cores), every population before any follower that
+    # only copies its run out; a step that reads a wave's outputs, or a single stage, waits for it
+    sys.path.insert(0, str(ROOT / "pipeline"))
+    import threading
+
+    import repro
+
+    def step(name, members, after=(), parallel=True, population=False):
+        return repro.Step(name, members, {m: m for m in members}, parallel, {m: 1.0 for m in members},
+                          {m: [] for m in members}, frozenset(after), population)
+
+    t = step("t", ["t@both-0", "t@exp-0", "t@model-0", "t@both-1", "t@exp-1", "t@model-1"], population=True)
+    s = step("s", ["s@c5-0", "s@c6-0", "s@c5-1", "s@c6-1"], population=True)
+    summary = step("summary", ["summary"], after={"t", "s"}, parallel=False)
+    late = step("late", ["late@0"], after={"s"})
+    free = step("free", ["free@0", "free@1"])
+    assert [[x.name for x in w] for w in repro.waves([t, s, summary, late, free])] == [["t", "s"], ["summary"], ["late", "free"]]
+    assert [[x.name for x in w] for w in repro.waves([s, late, free])] == [["s"], ["late", "free"]]
+    order = [a for _, a in repro.wave_order([(x, a) for x in (t, s) for a in x.members])]
+    assert order == ["t@both-0", "t@exp-0", "t@model-0", "s@c5-0", "s@c6-0", "t@both-1", "t@exp-1", "t@model-1",
+                     "s@c5-1", "s@c6-1"]
+    assert [a for _, a in repro.wave_order([(t, a) for a in t.members])] == t.members  # one step: as planned
+    seeds_only = step("p", repro._population_order(["p@0", "p@1"]), population=True)  # a matrix of seeds alone (ch12_train)
+    assert [a for _, a in repro.wave_order([(seeds_only, a) for a in seeds_only.members] + [(s, "s@c5-0")])] == ["p@0", "s@c5-0", "p@1"]
+
+    class Clock:
+        """Runs take 0.3 s (t@model-0 1.2 s); records when each starts and ends."""
+
+        def __init__(self):
+            self.lock, self.events = threading.Lock(), []
+
+        def run(self, cmd, log_path, outs):
+            cmd = cmd if isinstance(cmd, str) else cmd[-1]  # a single stage: dvc repro --single-item <address>
+            with self.lock:
+                self.events.append(("start", cmd, time.perf_counter()))
+            time.sleep(1.2 if cmd == "t@model-0" else 0.3)
+            with self.lock:
+                self.events.append(("end", cmd, time.perf_counter()))
+            return 0
+
+        def stop(self):
+            pass
+
+    monkeypatch.chdir(tmp_path)  # the runner's logs and timings go to data/logs here
+    clock = Clock()
+    runner = repro.Runner([t, s, summary], jobs=2, force=True, backend=clock)
+    recorded = []
+    runner.recorder = repro.Recorder(commit=lambda batch: recorded.extend(batch) or 0)
+    assert runner.run() == []
+    assert sorted(recorded) == sorted(t.members + s.members)
+    at = {(kind, cmd): when for kind, cmd, when in clock.events}
+    assert at[("start", "s@c5-0")] < at[("end", "t@model-0")]  # the other job did not wait for t's last population
+    assert at[("start", "summary")] >= max(at[("end", m)] for m in t.members + s.members)
