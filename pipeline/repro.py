@@ -305,13 +305,14 @@ def wave_order(members: list[tuple[Step, str]]) -> list[tuple[Step, str]]:
     each population step's members of its k-th seed (``<stage>@<config>-<seed>``) and round 0
     every member of a step that trains no populations. So the jobs start every population of the
     wave before a member that only waits for its population and copies its run out."""
-    steps = list(dict.fromkeys(step.name for step, _ in members))
-    seeds = {step.name: sorted({_seed(m) for m in step.members}) for step, _ in members if step.population}
+    steps = {step.name: step for step, _ in members}  # each step once, in the wave's order
+    order = {name: i for i, name in enumerate(steps)}
+    rounds = {name: {seed: k for k, seed in enumerate(sorted({_seed(m) for m in step.members}))}
+              for name, step in steps.items() if step.population}
 
     def rank(item: tuple[int, tuple[Step, str]]) -> tuple[int, int, int]:
         pos, (step, a) = item
-        rnd = seeds[step.name].index(_seed(a)) if step.population else 0
-        return rnd, steps.index(step.name), pos
+        return (rounds[step.name][_seed(a)] if step.population else 0), order[step.name], pos
 
     return [m for _, m in sorted(enumerate(members), key=rank)]
 
