@@ -36,6 +36,7 @@ how far each learner gets in a short run, not what the thesis' trainings reach.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import random
 import sys
@@ -276,6 +277,9 @@ def main() -> None:
     th.set_num_threads(1)
     tasks = [t for t in TASKS if t in args.only] or list(TASKS)
     algos = [a for a in ALGOS if a in args.only] or list(ALGOS)
+    if "pfrl_NAF" in algos and importlib.util.find_spec("pfrl") is None:  # before any training, not after
+        raise SystemExit("pfrl_NAF needs pfrl, the optional bench extra: `make bench` installs it "
+                         "(or `pip install -c requirements.lock -e '.[bench]'`); or leave pfrl_NAF out with --only")
 
     out_path = Path(args.out)
     results = json.loads(out_path.read_text()) if out_path.exists() else {}

@@ -28,7 +28,7 @@ RUNS = {
     "bench_switching_env.py": (["--episodes", "1"], "ratio environment / kernel"),
     "bench_mpc.py": (["--steps", "10"], "ratio MPC / DRL"),
     "bench_hybrid.py": (["--problems", "2"], "ratio"),
-    "bench_population.py": (["--k", "1", "2", "--steps", "30"], "x K=1"),
+    "bench_population.py": (["--k", "1", "2", "--steps", "30"], "update x K=1"),
     "bench_transfer_time.py": (["--episodes", "1", "--seeds", "0", "--fill", "500"], "time ratio experience / ex novo"),
     "bench_naf_pendulum.py": (["--seeds", "0", "--steps", "300"], "env steps / s"),
     "bench_naf_peers.py": (["--only", "pendulum", "NAF", "TD3", "--pendulum-steps", "300", "--seeds", "0",

@@ -196,3 +196,87 @@ def test_members_learn_the_lqr_gain_as_single_agents_do():
     members = [err(pop.export_member(k).predict(x, deterministic=True)[0]) for k in range(4)]
     assert max(singles) < 0.15 and max(members) < 0.15, (singles, members)
     assert abs(np.mean(members) - np.mean(singles)) < 0.05, (singles, members)
+
+
+def _own_streams(seeds, nominal_seed):
+    """A population whose member k is built from ``seeds[k]`` alone: its environment, its noise and
+    (``member_seeds``) its initial weights, minibatches and warm-up actions; ``nominal_seed`` is
+    NAF's own ``seed`` (the global generators), which then must not matter."""
+    import gymnasium as gym
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from selfconf.rl.noise import DecayingOUNoise
+    from selfconf.rl.streams import seed_sequence
+
+    class OwnSeed(gym.Wrapper):  # SB3 seeds a VecEnv's env i with seed + i: keep the member's own stream
+        def reset(self, *, seed=None, options=None):
+            return self.env.reset(options=options)
+
+    def env(s):
+        def make():
+            e = gym.make("Pendulum-v1")
+            e.reset(seed=s)  # later resets continue this member's stream
+            return OwnSeed(e)
+        return make
+
+    noise = DecayingOUNoise.stack([DecayingOUNoise.for_action_dim(1, sigma=0.2, theta=0.15, scale=1.0, decay=0.01,
+                                                                  seed=seed_sequence(s, "noise")) for s in seeds])
+    return NAF("MlpPolicy", DummyVecEnv([env(s) for s in seeds]), seed=nominal_seed, n_members=len(seeds),
+               member_seeds=list(seeds), action_noise=noise, policy_kwargs=TINY, buffer_size=2000,
+               learning_starts=40, batch_size=16)
+
+
+def test_member_seeds_make_a_member_independent_of_its_companions():
+    """With ``member_seeds`` a member trains to the same bytes whatever population it is in and
+    wherever it stands in it (the batched kernels are exact per member on these CPUs: every member's
+    slice of a batched matmul is the matmul of its slice); without them its initial weights and
+    minibatches come from generators shared with its companions."""
+    a = _own_streams([7, 8], nominal_seed=0).learn(2 * 120)
+    b = _own_streams([9, 8, 7], nominal_seed=3).learn(3 * 120)
+    for ka, kb in ((0, 2), (1, 1)):
+        sa, sb = a.q_net.member_state(ka), b.q_net.member_state(kb)
+        assert all(th.equal(sa[n], sb[n]) for n in sa), (ka, kb)
+        ta, tb = a.q_net_target.member_state(ka), b.q_net_target.member_state(kb)
+        assert all(th.equal(ta[n], tb[n]) for n in ta)
+        np.testing.assert_array_equal(a.replay_buffer.actions[:120, ka], b.replay_buffer.actions[:120, kb])
+    shared = _population(k=2, seed=7).learn(2 * 120), _population(k=3, seed=7).learn(3 * 120)
+    w0 = [m.q_net.trunk[0].weight[1] for m in shared]
+    assert not th.equal(w0[0], w0[1])  # member 1 of 2 and of 3 differ from the first draw on
+
+
+def test_member_streams_are_saved_and_exported_without_them(tmp_path):
+    """A saved population keeps its members' generators (a resume draws what the uninterrupted run
+    would); an exported member is an ordinary agent; bad ``member_seeds`` are errors naming them."""
+    model = _own_streams([4, 5], nominal_seed=4).learn(2 * 80)
+    model.save(tmp_path / "pop.zip")
+    model.save_replay_buffer(tmp_path / "pop.pkl")
+    loaded = NAF.load(tmp_path / "pop.zip", env=model.get_env())
+    loaded.load_replay_buffer(tmp_path / "pop.pkl")
+    assert loaded.member_seeds == [4, 5] and loaded.policy.net_kwargs["member_seeds"] == [4, 5]
+    for x, y in zip(model.sample_members(16), loaded.sample_members(16)):  # the same next draws
+        assert th.equal(x, y)
+    single = model.export_member(1)
+    assert single.member_seeds is None and "member_seeds" not in single.policy_kwargs
+    single.save(tmp_path / "one.zip")
+    assert NAF.load(tmp_path / "one.zip").n_members == 1
+    with pytest.raises(ValueError, match="member_seeds is for a population"):
+        NAF("MlpPolicy", "Pendulum-v1", member_seeds=[1], policy_kwargs=TINY)
+    with pytest.raises(ValueError, match=r"member_seeds needs 3 ints.*\[1, 2\]"):
+        _population(k=3, member_seeds=[1, 2])
+    foreach = NAF("MlpPolicy", make_vec_env("Pendulum-v1", n_envs=2, seed=0), n_members=2, member_seeds=[1, 2],
+                  learning_starts=10, batch_size=8, policy_kwargs={**TINY, "optimizer_kwargs": {"foreach": True}})
+    with pytest.raises(ValueError, match="member_seeds needs torch's fused Adam"):
+        foreach.learn(2 * 12)
+
+
+def test_make_naf_member_streams_passes_the_member_seeds():
+    from conftest import ROOT
+    from selfconf.config import load_params
+    from selfconf.rl.training import make_naf
+
+    n = load_params(ROOT / "params.yaml").ch9.naf
+    vec = make_vec_env("Pendulum-v1", n_envs=2, seed=0)
+    assert make_naf(n, vec, 0, member_seeds=[3, 5], member_streams=True).member_seeds == [3, 5]
+    assert make_naf(n, vec, 0, member_seeds=[3, 5]).member_seeds is None  # the recorded trainings' default
+    with pytest.raises(ValueError, match="member_streams needs member_seeds"):
+        make_naf(n, make_vec_env("Pendulum-v1", n_envs=1, seed=0), 0, member_streams=True)

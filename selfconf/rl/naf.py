@@ -26,10 +26,12 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 from torch.nn import functional as F
 from torch.optim import optimizer as torch_optimizer
+from torch.optim.optimizer import _get_scalar_dtype
 
 from selfconf.artifacts import reading, verify_recorded
 from selfconf.rl.noise import DecayingOUNoise
-from selfconf.rl.policies import MlpPolicy, NAFNetwork, NAFPolicy
+from selfconf.rl.policies import MlpPolicy, NAFNetwork, NAFPolicy, check_member_seeds
+from selfconf.rl.streams import numpy_generator
 
 SelfNAF = TypeVar("SelfNAF", bound="NAF")
 
@@ -111,6 +113,14 @@ class NAF(OffPolicyAlgorithm):
         update serves all members; the loss is the sum of the members' losses, so their gradients
         never mix (Adam is elementwise). :meth:`export_member` gives member k as an ordinary NAF.
         K = 1 (default) is the single agent.
+    :param member_seeds: a population only: one seed per member, from which member k draws its
+        initial weights, minibatch indices and uniform warm-up actions (the ``"init"``,
+        ``"minibatch"`` and ``"warmup"`` streams of :mod:`selfconf.rl.streams`), so that what a
+        member learns does not depend on its companions: the same member in another population, or
+        at another position, trains to the same bytes where the batched kernels are exact per member
+        (its environment and noise are its own already). None (default): those draws come, for all
+        K at once, from torch's and numpy's global generators and the action space's (seeded by
+        ``seed``), so a member's bytes depend on the whole population.
     :param log_diagnostics: accumulate, per gradient step, what shows a diverging NAF (the mean
         of V(x) and of the target y, the share of mu's components within 1% of the action bound,
         the share of L's diagonal at its clamps, the trace of P, the pre-clip gradient norm);
@@ -151,6 +161,7 @@ class NAF(OffPolicyAlgorithm):
         max_grad_norm: float = 10.0,
         loss: str = "mse",
         n_members: int = 1,
+        member_seeds: list[int] | None = None,
         log_diagnostics: bool = False,
         replay_buffer_class: type[ReplayBuffer] | None = None,
         replay_buffer_kwargs: dict[str, Any] | None = None,
@@ -176,6 +187,12 @@ class NAF(OffPolicyAlgorithm):
             raise ValueError(f"n_members must be >= 1 (got {n_members})")
         if policy_kwargs.setdefault("n_members", n_members) != n_members:
             raise ValueError("n_members given twice with different values (argument and policy_kwargs)")
+        check_member_seeds(member_seeds, n_members)
+        member_seeds = None if member_seeds is None else [int(s) for s in member_seeds]
+        if policy_kwargs.setdefault("member_seeds", member_seeds) != member_seeds:
+            raise ValueError("member_seeds given twice with different values (argument and policy_kwargs)")
+        if member_seeds is None:
+            del policy_kwargs["member_seeds"]  # the policy's default: the zip of a run without them is as before
         if n_members > 1 and n_steps != 1:
             raise ValueError("a population (n_members > 1) uses 1-step returns (n_steps=1)")
         # SB3 counts transitions over all environments: K members of buffer_size / learning_starts each.
@@ -212,6 +229,10 @@ class NAF(OffPolicyAlgorithm):
         self.max_grad_norm = float(max_grad_norm)
         self.loss = loss
         self.n_members = n_members
+        self.member_seeds = member_seeds
+        #: Each member's minibatch and warm-up generators (saved with the model: a resume continues them).
+        self._minibatch_rngs = None if member_seeds is None else [numpy_generator(s, "minibatch") for s in member_seeds]
+        self._warmup_rngs = None if member_seeds is None else [numpy_generator(s, "warmup") for s in member_seeds]
         self.log_diagnostics = bool(log_diagnostics)
         self._diag_sums: dict[str, float] = {}
         self._diag_n = 0
@@ -268,7 +289,10 @@ class NAF(OffPolicyAlgorithm):
     def soft_update(self, tau: float | None = None) -> None:
         """theta_TAR <- tau * theta + (1 - tau) * theta_TAR (Algorithm 2), normaliser statistics copied."""
         tau = self.tau if tau is None else tau
-        th._foreach_lerp_(self._target_params, self._params, tau)  # one call: lerp_ per tensor, bit for bit
+        if self.member_seeds is not None:  # member by member: a lerp rounds by where an element falls in its tensor
+            th._foreach_lerp_(self._members(self._target_params), self._members(self._params), tau)
+        else:
+            th._foreach_lerp_(self._target_params, self._params, tau)  # one call: lerp_ per tensor, bit for bit
         self.q_net_target.copy_normalizer_from(self.q_net)
 
     def train(self, gradient_steps: int, batch_size: int = 128) -> None:
@@ -314,6 +338,22 @@ class NAF(OffPolicyAlgorithm):
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
         self.logger.record("train/loss", self.last_train_loss)
 
+    def _sample_action(self, learning_starts: int, action_noise: ActionNoise | None = None,
+                       n_envs: int = 1) -> tuple[np.ndarray, np.ndarray]:
+        """SB3's action choice; during the uniform warm-up of a population with ``member_seeds``,
+        member k's action is drawn from its own generator (SB3 draws every env's from the one
+        action space's). Returns the environment's actions and the buffer's (scaled) ones."""
+        if self._warmup_rngs is None or self.num_timesteps >= learning_starts:
+            return super()._sample_action(learning_starts, action_noise, n_envs)
+        space = self.action_space
+        if not space.is_bounded():
+            raise ValueError("a uniform warm-up needs a bounded action space")
+        unscaled = np.stack([rng.uniform(space.low, space.high).astype(space.dtype) for rng in self._warmup_rngs])
+        scaled = self.policy.scale_action(unscaled)
+        if action_noise is not None:
+            scaled = np.clip(scaled + action_noise(), -1, 1)
+        return self.policy.unscale_action(scaled), scaled
+
     def _plain_buffer(self) -> bool:
         """Whether :meth:`sample_members` draws exactly what SB3's ``ReplayBuffer.sample`` would for
         one agent: SB3's own buffer class on one environment, without its memory-saving layout or a
@@ -329,7 +369,10 @@ class NAF(OffPolicyAlgorithm):
         rb = self.replay_buffer
         upper = rb.buffer_size if rb.full else rb.pos
         k = self.n_members
-        idx = np.random.randint(0, upper, size=(k, batch_size))
+        if self._minibatch_rngs is None:
+            idx = np.random.randint(0, upper, size=(k, batch_size))
+        else:
+            idx = np.stack([rng.integers(0, upper, size=batch_size) for rng in self._minibatch_rngs])
         rows = (idx * k + np.arange(k)[:, None]).ravel()  # (step, member) -> row of the (steps * K, ...) view
 
         def pick(a: np.ndarray) -> np.ndarray:  # a[idx, member]: one take on rows, several times faster
@@ -348,28 +391,63 @@ class NAF(OffPolicyAlgorithm):
         nothing hooked on it, its two kernels (``_foreach_add_`` on the step counts, ``_fused_adam_``)
         are called directly with the arguments ``Adam.step`` passes them: the same bits, without
         the optimiser's per-call wrapping (about 30 us a step). The first step, which creates
-        Adam's state, and any other optimiser go through ``step()``."""
+        Adam's state, and any other optimiser go through ``step()``.
+
+        With ``member_seeds`` the kernel gets each member's slice of every tensor as a tensor of its
+        own (Adam's state created here as ``Adam`` creates it): its vectorised loop handles a
+        tensor's last elements in a scalar loop that rounds otherwise, so on whole tensors a
+        member's update would depend on where it stands; only fused Adam is supported then."""
         opt = self.policy.optimizer
         group = opt.param_groups[0]
         if (type(opt) is not th.optim.Adam or len(opt.param_groups) != 1 or not group["fused"]
                 or any(group[k] for k in ("amsgrad", "maximize", "capturable", "differentiable", "decoupled_weight_decay"))
                 or opt._optimizer_step_pre_hooks or opt._optimizer_step_post_hooks
                 or torch_optimizer._global_optimizer_pre_hooks or torch_optimizer._global_optimizer_post_hooks):
+            if self.member_seeds is not None:
+                raise ValueError("member_seeds needs torch's fused Adam without hooks (the policy's default optimiser)")
             opt.step()
             return
         params = [p for p in group["params"] if p.grad is not None]
+        if self.member_seeds is not None:
+            for p in params:
+                if not opt.state.get(p):
+                    opt.state[p] = {"step": th.zeros((), dtype=_get_scalar_dtype(is_fused=True)),
+                                    "exp_avg": th.zeros_like(p, memory_format=th.preserve_format),
+                                    "exp_avg_sq": th.zeros_like(p, memory_format=th.preserve_format)}
         states = [opt.state.get(p) for p in params]
         if not params or not all(states):
             opt.step()
             return
         steps = [st["step"] for st in states]
         beta1, beta2 = group["betas"]
+        grads, avgs, sqs = [p.grad for p in params], [st["exp_avg"] for st in states], [st["exp_avg_sq"] for st in states]
         with th.no_grad():
             th._foreach_add_(steps, 1)
-            th._fused_adam_(params, [p.grad for p in params], [st["exp_avg"] for st in states],
-                            [st["exp_avg_sq"] for st in states], [], steps, amsgrad=False, lr=group["lr"],
+            if self.member_seeds is not None:
+                k = self.n_members
+                params, avgs, sqs = (self._members(x) for x in (params, avgs, sqs))
+                grads = self._members(grads, keep=False)
+                steps = [st for st in steps for _ in range(k)]  # read only: one count per tensor
+            th._fused_adam_(params, grads, avgs, sqs, [], steps, amsgrad=False, lr=group["lr"],
                             beta1=beta1, beta2=beta2, weight_decay=group["weight_decay"], eps=group["eps"],
                             maximize=False, grad_scale=None, found_inf=None)
+
+    def _members(self, tensors: list[th.Tensor], keep: bool = True) -> list[th.Tensor]:
+        """Every member's slice of each tensor (member axis first), tensor by tensor; with ``keep``
+        the slices of a tensor are made once (parameters and Adam's moments live as long as the
+        model: a slice holds its base, so the id keying them is never reused), else each call
+        (a step's gradients)."""
+        k = self.n_members
+        if not keep:
+            return [t[j] for t in tensors for j in range(k)]
+        cache = self.__dict__.setdefault("_member_slices", {})
+        out = []
+        for t in tensors:
+            views = cache.get(id(t))
+            if views is None:
+                views = cache[id(t)] = [t[j] for j in range(k)]
+            out += views
+        return out
 
     def _zero_grads(self) -> None:
         """``optimizer.zero_grad(set_to_none=True)`` on the one parameter list the optimiser holds,
@@ -447,7 +525,8 @@ class NAF(OffPolicyAlgorithm):
             train_freq=self.train_freq, gradient_steps=self.gradient_steps, action_noise=copy.deepcopy(noise),
             reward_scale=self.reward_scale, normalize_input=self.normalize_input, max_grad_norm=self.max_grad_norm,
             loss=self.loss, n_members=1, log_diagnostics=self.log_diagnostics,
-            policy_kwargs={**self.policy_kwargs, "n_members": 1}, seed=self.seed, device=self.device,
+            policy_kwargs={**{key: v for key, v in self.policy_kwargs.items() if key != "member_seeds"}, "n_members": 1},
+            seed=self.seed, device=self.device,
             _init_setup_model=False)
         # own copies of the spaces: SB3 re-seeds the action space's generator in _setup_model
         single.observation_space, single.action_space = copy.deepcopy(self.observation_space), copy.deepcopy(self.action_space)
@@ -574,7 +653,10 @@ class NAF(OffPolicyAlgorithm):
     def _excluded_save_params(self) -> list[str]:
         # the diagnostics accumulated since the last episode end stay in: a resume point falls
         # after the first update of the next episode
-        return [*super()._excluded_save_params(), "q_net", "q_net_target", "_params", "_target_params"]
+        # without member_seeds their attributes stay out: such a zip is byte for byte what it was before them
+        streams = [] if self.member_seeds is not None else ["member_seeds", "_minibatch_rngs", "_warmup_rngs"]
+        return [*super()._excluded_save_params(), "q_net", "q_net_target", "_params", "_target_params",
+                "_member_slices", *streams]
 
     def _get_torch_save_params(self) -> tuple[list[str], list[str]]:
         return ["policy", "policy.optimizer"], []

@@ -13,6 +13,7 @@ actions and ``BasePolicy.predict`` maps mu back to the environment's bounds (``s
 from __future__ import annotations
 
 import math
+import numbers
 from typing import Any
 
 import torch as th
@@ -21,31 +22,60 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import PyTorchObs, Schedule
 from torch import nn
 
+from selfconf.rl.streams import torch_generator
+
 
 class EnsembleLinear(nn.Module):
     """K independent linear layers evaluated as one batched matmul: input (K, B, in), output
     (K, B, out). ``weight`` is (K, in, out), ``bias`` (K, 1, out); each member is initialised as
-    ``nn.Linear`` is (uniform in +-1/sqrt(in))."""
+    ``nn.Linear`` is (uniform in +-1/sqrt(in)): all K from torch's global generator, or with
+    ``generators`` member k's weight then bias from ``generators[k]`` (what member k draws then
+    depends on its own generator only), and :meth:`columns` computes every output and keeps
+    ``cols``: a batched matmul on a column slice of the weights rounds by where the slice starts in
+    memory when the batch has one row (acting), so member k's actions would depend on k."""
 
-    def __init__(self, n_members: int, in_features: int, out_features: int) -> None:
+    def __init__(self, n_members: int, in_features: int, out_features: int,
+                 generators: list[th.Generator] | None = None) -> None:
         super().__init__()
         self.n_members, self.in_features, self.out_features = int(n_members), int(in_features), int(out_features)
         self.weight = nn.Parameter(th.empty(self.n_members, self.in_features, self.out_features))
         self.bias = nn.Parameter(th.empty(self.n_members, 1, self.out_features))
         bound = 1.0 / math.sqrt(self.in_features)
-        nn.init.uniform_(self.weight, -bound, bound)
-        nn.init.uniform_(self.bias, -bound, bound)
+        self.independent_members = generators is not None
+        if generators is None:
+            nn.init.uniform_(self.weight, -bound, bound)
+            nn.init.uniform_(self.bias, -bound, bound)
+            return
+        if len(generators) != self.n_members:
+            raise ValueError(f"{len(generators)} generators for {self.n_members} members")
+        with th.no_grad():
+            for k, gen in enumerate(generators):
+                self.weight[k].uniform_(-bound, bound, generator=gen)
+                self.bias[k].uniform_(-bound, bound, generator=gen)
 
     def forward(self, x: th.Tensor) -> th.Tensor:
         return th.baddbmm(self.bias, x, self.weight)
 
     def columns(self, x: th.Tensor, cols: slice) -> th.Tensor:
         """The outputs ``cols`` only."""
+        if self.independent_members:
+            return th.baddbmm(self.bias, x, self.weight)[..., cols]
         return th.baddbmm(self.bias[..., cols], x, self.weight[..., cols])
 
     def member(self, k: int) -> tuple[th.Tensor, th.Tensor]:
         """Member ``k`` as ``nn.Linear`` holds it: (weight (out, in), bias (out,))."""
         return self.weight[k].T, self.bias[k, 0]
+
+
+def check_member_seeds(member_seeds, n_members: int) -> None:
+    """``member_seeds`` is None or one int per member of a population (n_members > 1)."""
+    if member_seeds is None:
+        return
+    if n_members == 1:
+        raise ValueError("member_seeds is for a population (n_members > 1); a single agent's seed is seed")
+    if len(member_seeds) != n_members or not all(isinstance(s, numbers.Integral) and not isinstance(s, bool)
+                                                   for s in member_seeds):
+        raise ValueError(f"member_seeds needs {n_members} ints, one per member (got {member_seeds!r})")
 
 
 def _through(layers: nn.Sequential, x: th.Tensor) -> th.Tensor:
@@ -96,6 +126,9 @@ class NAFNetwork(nn.Module):
     :param n_members: K > 1 holds K independent networks (a population) in :class:`EnsembleLinear`
         layers: inputs and outputs then carry a leading member axis, (K, B, ...), and each member
         has its own normaliser statistics. K = 1 is the single network (``nn.Linear`` layers).
+    :param member_seeds: a population only: member k's initial weights drawn from the ``"init"``
+        stream of ``member_seeds[k]`` (:mod:`selfconf.rl.streams`), independent of the other
+        members; None draws all K from torch's global generator.
     """
 
     def __init__(
@@ -112,11 +145,14 @@ class NAFNetwork(nn.Module):
         norm_eps: float = 1e-8,
         shared_trunk: bool = True,
         n_members: int = 1,
+        member_seeds: list[int] | None = None,
     ) -> None:
         super().__init__()
         if int(n_members) < 1:
             raise ValueError(f"n_members must be >= 1 (got {n_members})")
         self.n_members = k_members = int(n_members)
+        check_member_seeds(member_seeds, k_members)
+        gens = None if member_seeds is None else [torch_generator(s, "init") for s in member_seeds]
         if not 0 < l_diag_min < l_diag_max:
             raise ValueError(f"need 0 < l_diag_min < l_diag_max (got {l_diag_min}, {l_diag_max})")
         self.obs_dim = int(obs_dim)
@@ -131,7 +167,7 @@ class NAFNetwork(nn.Module):
         self.shared_trunk = bool(shared_trunk)
 
         def linear(i: int, o: int) -> nn.Module:
-            return nn.Linear(i, o) if k_members == 1 else EnsembleLinear(k_members, i, o)
+            return nn.Linear(i, o) if k_members == 1 else EnsembleLinear(k_members, i, o, gens)
 
         def mlp() -> tuple[nn.Sequential, int]:
             layers: list[nn.Module] = []
@@ -341,6 +377,8 @@ class NAFNetwork(nn.Module):
         return v + self.advantage_from(mu, l_mat, actions)
 
 
+# NAFPolicy's docstring is part of every saved model.zip (SB3 writes the policy class's attributes
+# into its data): editing it changes every recorded zip's bytes.
 class NAFPolicy(BasePolicy):
     """SB3 policy holding the online network ``q_net`` and its target ``q_net_target``.
 
@@ -383,6 +421,7 @@ class NAFPolicy(BasePolicy):
         l_offdiag_max: float = 1e2,
         shared_trunk: bool = True,
         n_members: int = 1,
+        member_seeds: list[int] | None = None,  # a population's initial weights member by member (NAFNetwork)
         optimizer_class: type[th.optim.Optimizer] = th.optim.Adam,
         optimizer_kwargs: dict[str, Any] | None = None,
         normalize_images: bool = True,
@@ -411,6 +450,7 @@ class NAFPolicy(BasePolicy):
             l_offdiag_max=l_offdiag_max,
             shared_trunk=shared_trunk,
             n_members=n_members,
+            member_seeds=None if member_seeds is None else [int(s) for s in member_seeds],
         )
         self._build(lr_schedule)
 
@@ -467,6 +507,7 @@ class NAFPolicy(BasePolicy):
                 l_offdiag_max=kw["l_offdiag_max"],
                 shared_trunk=kw["shared_trunk"],
                 n_members=kw["n_members"],
+                member_seeds=kw["member_seeds"],
                 optimizer_class=self.optimizer_class,
                 optimizer_kwargs=self.optimizer_kwargs,
             )

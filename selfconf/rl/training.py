@@ -46,6 +46,7 @@ from selfconf.config import NAFCfg
 from selfconf.io import load_npz, normalize_zip, save_npz, write_json
 from selfconf.rl.naf import NAF
 from selfconf.rl.noise import DecayingOUNoise
+from selfconf.rl.streams import seed_sequence
 
 #: Files of a finished training, relative to its output folder.
 WEIGHTS, EPISODES, CHECKPOINTS = "weights.npz", "episodes.json", "checkpoints"
@@ -158,16 +159,22 @@ def learning_rate(n: NAFCfg):
     return n.learning_rate if n.learning_rate_final is None else LinearLR(n.learning_rate, n.learning_rate_final)
 
 
-def make_naf(n: NAFCfg, env, seed: int, member_seeds: list[int] | None = None) -> NAF:
+def make_naf(n: NAFCfg, env, seed: int, member_seeds: list[int] | None = None, *,
+             member_streams: bool = False) -> NAF:
     """NAF with hyperparameters ``n`` and the decaying OU noise of Table 9.1 on ``env``; with
     ``member_seeds`` a population of ``len(member_seeds)`` members on a VecEnv of as many
-    environments, member k's noise stream seeded as a single agent of ``member_seeds[k]``."""
+    environments, member k's noise stream seeded as a single agent of ``member_seeds[k]``, and
+    with ``member_streams`` also its initial weights, minibatches and warm-up actions
+    (``NAF(member_seeds=...)``: a member independent of its companions; the recorded trainings
+    were made without)."""
+    if member_streams and member_seeds is None:
+        raise ValueError("member_streams needs member_seeds (a population)")
     action_dim = int(np.prod(env.action_space.shape))
 
     def ou(s: int) -> DecayingOUNoise:
         return DecayingOUNoise.for_action_dim(
             action_dim, sigma=n.noise_sigma, theta=n.noise_theta, scale=n.noise_scale,
-            decay=n.noise_decay, seed=np.random.SeedSequence([int(s), 0x0A0]),
+            decay=n.noise_decay, seed=seed_sequence(s, "noise"),
         )
 
     k = 1 if member_seeds is None else len(member_seeds)
@@ -177,7 +184,7 @@ def make_naf(n: NAFCfg, env, seed: int, member_seeds: list[int] | None = None) -
         learning_starts=n.learning_starts, batch_size=n.batch_size, tau=n.tau, gamma=n.gamma,
         train_freq=1, gradient_steps=n.gradient_steps, action_noise=noise,
         reward_scale=n.reward_scale, normalize_input=n.normalize_input, max_grad_norm=n.max_grad_norm,
-        loss=n.loss, n_members=k, policy_kwargs={"net_arch": list(n.net_arch), "shared_trunk": n.shared_trunk}, seed=int(seed), device="cpu", verbose=0,
+        loss=n.loss, n_members=k, member_seeds=list(member_seeds) if member_streams else None, policy_kwargs={"net_arch": list(n.net_arch), "shared_trunk": n.shared_trunk}, seed=int(seed), device="cpu", verbose=0,
     )
 
 
