@@ -243,6 +243,7 @@ stages:
       - selfconf/chapters/ch06/__init__.py
       - selfconf/chapters/ch06/population.py
       - selfconf/rl/population.py
+      - selfconf/rl/streams.py
     params:
       - ch6.seeds
       - ch5.comau.robot
@@ -295,6 +296,7 @@ stages:
       - selfconf/rl/runs.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch06/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch5.comau.robot
       - ch5.comau.control
@@ -350,6 +352,7 @@ stages:
       - selfconf/rl/runs.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch06/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch5.comau
       - ch6
@@ -429,6 +432,7 @@ stages:
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch09/__init__.py
       - selfconf/rl/population.py
+      - selfconf/rl/streams.py
     params:
       - ch9.seeds
       - ch9.episodes
@@ -476,6 +480,7 @@ stages:
       - selfconf/rl/runs.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch09/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9.episodes
       - ch9.reward
@@ -522,6 +527,7 @@ stages:
       - selfconf/robots/comau_smart3.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch09/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9
     metrics:
@@ -542,9 +548,10 @@ stages:
           cache: false
 
   # The ablation of why the Chapter 9 agent collides (params.yaml ch9_ablation): per variant, every
-  # case x seed trained as one population of NAF agents, then Chapter 9's tests of each. Weights,
-  # training logs and test results are git-tracked; SB3's model.zip and replay buffers are written
-  # beside them but not tracked.
+  # case x seed trained as one population of NAF agents (ch9_ablation), then Chapter 9's tests of
+  # each (ch9_ablation_eval: a change in the tests re-tests without retraining). Weights, training
+  # logs and test results are git-tracked; SB3's model.zip and replay buffers are written beside
+  # them but not tracked.
   ch9_ablation:
     meta: {training: true}
     matrix:
@@ -557,7 +564,6 @@ stages:
       - selfconf/rl/policies.py
       - selfconf/rl/noise.py
       - selfconf/rl/training.py
-      - selfconf/chapters/ch09/evaluation.py
       - selfconf/envs/actions.py
       - selfconf/envs/reward.py
       - selfconf/envs/seeding.py
@@ -576,6 +582,53 @@ stages:
       - selfconf/rl/runs.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch09/__init__.py
+      - selfconf/rl/streams.py
+    params:
+      - ch9.episodes
+      - ch9.reward
+      - ch9.scene
+      - ch9.env
+      - ch9.naf
+      - ch9.cases
+      - ch9_ablation.cases
+      - ch9_ablation.seeds
+      - ch9_ablation.variants.${item.variant}
+    outs:
+      - ${data_dir}/ch9_ablation/${item.variant}/train:
+          cache: false
+
+  ch9_ablation_eval:
+    matrix:
+      variant: ${ch9_ablation.variants}
+    cmd: python pipeline/ch9_ablation_eval.py --variant ${item.variant}
+    deps:
+      - pipeline/ch9_ablation_eval.py
+      - ${data_dir}/ch9_ablation/${item.variant}/train
+      - selfconf/chapters/ch09/evaluation.py
+      - selfconf/chapters/ch09/ablation.py
+      - selfconf/__init__.py
+      - selfconf/artifacts.py
+      - selfconf/chapters/__init__.py
+      - selfconf/chapters/ch09/__init__.py
+      - selfconf/chapters/ch09/specs.py
+      - selfconf/config.py
+      - selfconf/envs/__init__.py
+      - selfconf/envs/actions.py
+      - selfconf/envs/collision_avoidance.py
+      - selfconf/envs/gym_adapter.py
+      - selfconf/envs/reward.py
+      - selfconf/envs/seeding.py
+      - selfconf/errors.py
+      - selfconf/io.py
+      - selfconf/rl/__init__.py
+      - selfconf/rl/naf.py
+      - selfconf/rl/noise.py
+      - selfconf/rl/policies.py
+      - selfconf/rl/runs.py
+      - selfconf/rl/training.py
+      - selfconf/robots/__init__.py
+      - selfconf/robots/comau_smart3.py
+      - selfconf/rl/streams.py
     params:
       - ch9.episodes
       - ch9.reward
@@ -589,8 +642,6 @@ stages:
       - ch9_ablation.seeds
       - ch9_ablation.variants.${item.variant}
     outs:
-      - ${data_dir}/ch9_ablation/${item.variant}/train:
-          cache: false
       - ${data_dir}/ch9_ablation/${item.variant}/eval:
           cache: false
 
@@ -639,6 +690,7 @@ stages:
       - selfconf/rl/runs.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch09/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9_ablation
       - ch9.episodes
@@ -682,6 +734,7 @@ stages:
       - selfconf/rl/runs.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch09/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9.eval.seed_offset
     outs:
@@ -723,6 +776,7 @@ stages:
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch09/__init__.py
       - selfconf/chapters/ch10/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -776,6 +830,7 @@ stages:
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch09/__init__.py
       - selfconf/chapters/ch10/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -827,6 +882,7 @@ stages:
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch09/__init__.py
       - selfconf/chapters/ch10/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -879,6 +935,7 @@ stages:
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch09/__init__.py
       - selfconf/chapters/ch10/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9.seeds
       - ch10
@@ -930,6 +987,7 @@ stages:
       - selfconf/rl/runs.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch11/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9.episodes
       - ch9.resume_every
@@ -987,6 +1045,7 @@ stages:
       - selfconf/rl/runs.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch11/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9.scene
       - ch9.env
@@ -1042,6 +1101,7 @@ stages:
       - selfconf/robots/comau_smart3.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch11/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9.scene
       - ch9.env
@@ -1090,6 +1150,7 @@ stages:
       - selfconf/chapters/ch11/cases.py
       - selfconf/chapters/ch11/protocol.py
       - selfconf/chapters/ch11/scenarios.py
+      - selfconf/rl/streams.py
     params:
       - ch9.scene
       - ch9.env
@@ -1144,6 +1205,7 @@ stages:
       - selfconf/rl/runs.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch11/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9.scene
       - ch9.env.control_dt
@@ -1201,6 +1263,7 @@ stages:
       - selfconf/bagio.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch12/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch12.operator
       - ch12.scene
@@ -1250,6 +1313,7 @@ stages:
       - selfconf/chapters/ch12/__init__.py
       - selfconf/chapters/ch12/population.py
       - selfconf/rl/population.py
+      - selfconf/rl/streams.py
     params:
       - ch12.episodes
       - ch12.resume_every
@@ -1300,6 +1364,7 @@ stages:
       - selfconf/bagio.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch12/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch12.reward
       - ch12.env
@@ -1348,6 +1413,7 @@ stages:
       - selfconf/bagio.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch12/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch12.reward
       - ch12.env
@@ -1403,6 +1469,7 @@ stages:
       - selfconf/bagio.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch12/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch12.seeds
       - ch12.eval
@@ -1453,6 +1520,7 @@ stages:
       - selfconf/rl/runs.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch13/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9.reward
       - ch9.env
@@ -1509,6 +1577,7 @@ stages:
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch13/__init__.py
       - selfconf/chapters/ch13/bridge.py
+      - selfconf/rl/streams.py
     params:
       - ch9.env
       - ch9.reward
@@ -1572,6 +1641,7 @@ stages:
       - selfconf/bagio.py
       - selfconf/chapters/__init__.py
       - selfconf/chapters/ch13/__init__.py
+      - selfconf/rl/streams.py
     params:
       - ch9.env
       - ch9.scene
@@ -1656,6 +1726,7 @@ stages:
       - selfconf/chapters/ch13/__init__.py
       - selfconf/chapters/ch13/verdicts.py
       - selfconf/thesis_tables.py
+      - selfconf/rl/streams.py
     params:
       - report
       - metrics_dir

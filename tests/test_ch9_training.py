@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from conftest import merge, smoke_params_dict
-from selfconf.chapters.ch09.evaluation import naf_properties, rollouts, scene_seeds
+from selfconf.chapters.ch09.evaluation import naf_properties, rollouts, scene_seeds, smallest_eigenvalue_of_p
 from selfconf.chapters.ch09.specs import make_gym, run_spec
 from selfconf.cli import inspect, main as cli_main
 from selfconf.config import parse_params
@@ -184,6 +184,27 @@ def test_naf_properties_hold_on_a_trained_network(trained):
     props = naf_properties(model.policy.q_net, obs)
     assert props["min_eig_P"] > 0 and props["max_A"] <= 0
     assert props["max_grad_at_mu"] < 1e-5 and props["max_q_minus_v_at_mu"] < 1e-5
+
+
+def test_smallest_eigenvalue_of_p_is_exact_for_an_ill_conditioned_l():
+    """P = L L^T for L = [[a, 0], [b, c]] has det a^2 c^2 and trace a^2 + b^2 + c^2, so its smallest
+    eigenvalue is 2 det / (T + sqrt(T^2 - 4 det)) (no cancellation). With L's diagonal at its lower
+    bound (1e-3) and an off-diagonal at its bound (1e2) that is ~1e-16: P formed in float32 cannot
+    hold it (round-off ~1e-7 ||L||^2 ~ 1e-3), the squared singular values of L in float64 can."""
+    import torch
+
+    l_mat = torch.tensor([[[1e-3, 0.0], [1e2, 1e-3]], [[0.5, 0.0], [0.3, 2.0]]], dtype=torch.float32)
+    a, b, c = (float(l_mat[0, i, j]) for i, j in ((0, 0), (1, 0), (1, 1)))  # the float32 entries, exactly
+    det, trace = (a * c) ** 2, a * a + b * b + c * c
+    exact = 2 * det / (trace + np.sqrt(trace * trace - 4 * det))
+    assert 0.9e-16 < exact < 1.1e-16
+    assert smallest_eigenvalue_of_p(l_mat) == pytest.approx(exact, rel=1e-6)
+    float32_p = torch.linalg.eigvalsh((l_mat @ l_mat.transpose(-1, -2)).double()).min()
+    assert abs(float(float32_p) - exact) > 10 * exact  # what the check read before: noise, not P's eigenvalue
+    # a well-conditioned batch: the same as the eigenvalues of P formed in float64
+    well = torch.tril(torch.rand((16, 6, 6), generator=torch.Generator().manual_seed(0))) + torch.eye(6)
+    p64 = well.double() @ well.double().transpose(-1, -2)
+    assert smallest_eigenvalue_of_p(well) == pytest.approx(float(torch.linalg.eigvalsh(p64).min()), rel=1e-10)
 
 
 def test_inspect_reads_every_artifact(trained, tmp_path, capsys):

@@ -84,6 +84,6 @@ def test_fresh_clone_plan_reruns_only_what_is_behind(clone):
     if not behind and not never:
         assert "every stage matches dvc.lock: nothing to run" in proc.stdout, proc.stdout
     elif not behind:  # only the never-run variants, and what summarises them
-        assert planned <= {"ch9_ablation", "ch9_ablation_summary", "report"}, proc.stdout
+        assert planned <= {"ch9_ablation", "ch9_ablation_eval", "ch9_ablation_summary", "report"}, proc.stdout
     else:  # each planned stage is behind itself or downstream of one that is (the report at the end)
         assert groups_behind <= planned | {"report"}, (groups_behind - planned, proc.stdout)

@@ -3,9 +3,11 @@ collide (``ch9_ablation`` in params.yaml; the table in thesis_tables.md).
 
 A variant is Chapter 9's configuration with some keys replaced (:func:`selfconf.config.ch9_variant`).
 Its runs (every case x seed of ``ch9_ablation``) train as one population (``NAF(n_members=K)``,
-Chapter 9's training loop, the learner's diagnostics logged per episode); each member is then
-written and tested as a Chapter 9 run (:func:`selfconf.chapters.ch09.evaluation.evaluate_run`), under
-``<data_dir>/ch9_ablation/<variant>/``.
+Chapter 9's training loop, the learner's diagnostics logged per episode; stage ``ch9_ablation``);
+each member is written as a Chapter 9 run under ``<data_dir>/ch9_ablation/<variant>/`` and tested
+from its ``weights.npz`` by a stage of its own (``ch9_ablation_eval``, which calls
+:func:`selfconf.chapters.ch09.evaluation.evaluate_run` on :func:`run_paths`), so that a change in the
+tests re-tests the variants without retraining them. This module does not import the tests.
 """
 
 from __future__ import annotations
@@ -44,11 +46,3 @@ def train_variant(p: Params, variant: str, progress: bool = True, stop_after: in
     work = Path(p.data_dir) / "ch9_ablation" / variant / ".resume" / "population"
     return train_together(specs, work, progress=progress, stop_after=stop_after, desc=variant, diagnostics=True)
 
-
-def variant_population(p: Params, variant: str, progress: bool = True) -> list[dict]:
-    """Train ``variant``'s population, then test each member; returns the test results."""
-    from selfconf.chapters.ch09.evaluation import evaluate_run
-
-    train_variant(p, variant, progress=progress)
-    cfg = variant_cfg(p, variant)
-    return [evaluate_run(cfg, run_paths(p, variant, case, seed), progress=progress) for case, seed in runs(p)]

@@ -69,25 +69,40 @@ def rollouts(predict: Callable[[np.ndarray], np.ndarray], make_env: Callable[[in
 PROPERTY_STRIDE = 10
 
 
+def smallest_eigenvalue_of_p(l_mat) -> float:
+    """The smallest eigenvalue of P = L L^T (Eq 3.20) over a batch of L (B, n, n), in float64.
+
+    P's eigenvalues are the squared singular values of L, so this is min sigma(L)^2 with the
+    singular values taken from L's float32 entries promoted to float64. Forming P first, in
+    float32, loses a small eigenvalue: its round-off is ~1e-7 ||L||^2, and with |L_ij| up to
+    ``l_offdiag_max`` = 1e2 that is far above eigenvalues near 1e-12, which then read as noise of
+    either sign although P is positive definite by construction.
+    """
+    import torch
+
+    return float(torch.linalg.svdvals(l_mat.double()).min() ** 2)
+
+
 def naf_properties(net, obs: np.ndarray, n_actions: int = 8, seed: int = 0) -> dict:
     """Eqs (3.18)-(3.22) checked on a trained network over observations ``obs`` (N, obs_dim).
 
-    Returns the smallest eigenvalue of P = L L^T, the largest advantage A(x, u) over random
-    actions u in the scaled action box (must be <= 0), the largest |dQ/du| at u = mu(x) and the
-    largest |Q(x, mu) - V(x)| (both must vanish: mu is the maximiser of Q).
+    Returns the smallest eigenvalue of P = L L^T (:func:`smallest_eigenvalue_of_p`), the largest
+    advantage A(x, u) over random actions u in the scaled action box (must be <= 0), the largest
+    |dQ/du| at u = mu(x) and the largest |Q(x, mu) - V(x)| (both must vanish: mu is the maximiser
+    of Q).
     """
     import torch
 
     x = torch.as_tensor(obs, dtype=torch.float32)
     gen = torch.Generator().manual_seed(seed)
     with torch.no_grad():
-        eig = torch.linalg.eigvalsh(net.p_matrix(x).double()).min()
+        eig = smallest_eigenvalue_of_p(net.l_matrix(x))
         u = torch.rand((n_actions, *x.shape[:1], net.action_dim), generator=gen) * 2 - 1
         a_max = max(float(net.advantage(x, u[k]).max()) for k in range(n_actions))
         gap = (net.q_value(x, net.greedy_action(x)) - net.value(x)).abs().max()
     mu = net.greedy_action(x).detach().requires_grad_(True)
     (grad,) = torch.autograd.grad(net.q_value(x, mu).sum(), mu)
-    return {"min_eig_P": float(eig), "max_A": a_max, "max_grad_at_mu": float(grad.abs().max()),
+    return {"min_eig_P": eig, "max_A": a_max, "max_grad_at_mu": float(grad.abs().max()),
             "max_q_minus_v_at_mu": float(gap), "observations": int(x.shape[0])}
 
 
@@ -96,10 +111,11 @@ def scene_seeds(n_sims: int, seed_offset: int) -> list[int]:
     return [seed_offset + i for i in range(n_sims)]
 
 
-def evaluate_run(cfg, paths, progress: bool = True) -> dict:
+def evaluate_run(cfg, paths, progress: bool = True, stage: str = "ch9_train") -> dict:
     """Test the final policy of one run (and its checkpoints when it has them); write the results.
 
-    ``cfg`` is the ``Ch9Cfg``, ``paths`` a :class:`selfconf.rl.training.RunPaths`. Writes
+    ``cfg`` is the ``Ch9Cfg``, ``paths`` a :class:`selfconf.rl.training.RunPaths`, ``stage`` the DVC
+    stage that trained the run (named when its weights are missing). Writes
     ``paths.eval`` (per-simulation indices, and per-checkpoint ones) and ``paths.trace``.
     """
     from tqdm import tqdm
@@ -110,7 +126,7 @@ def evaluate_run(cfg, paths, progress: bool = True) -> dict:
     from selfconf.rl.training import CHECKPOINTS, load_weights
 
     seeds = scene_seeds(cfg.eval.n_sims, cfg.eval.seed_offset)
-    spec = run_spec(cfg, paths)
+    spec = run_spec(cfg, paths, stage=stage)
     model, make_env = spec.load(), spec.make_env
     final = rollouts(greedy(model), make_env, seeds, trace=True)
     trace = {k: final.pop(k) for k in ("d_target", "d_obstacle")}
