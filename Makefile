@@ -69,6 +69,7 @@ bench: $(STAMP) $(CLUSTER_STAMP)
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_mpc.py
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_hybrid.py
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_population.py
+	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_ch9_matrix.py
 	PATH="$(abspath $(BIN)):$$PATH" $(BIN)/python benchmarks/bench_cluster.py
 
 clean-venv:

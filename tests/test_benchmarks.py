@@ -29,6 +29,7 @@ RUNS = {
     "bench_mpc.py": (["--steps", "10"], "ratio MPC / DRL"),
     "bench_hybrid.py": (["--problems", "2"], "ratio"),
     "bench_population.py": (["--k", "1", "2", "--steps", "30"], "update x K=1"),
+    "bench_ch9_matrix.py": (["--episodes", "1", "--cases", "case1", "case4", "--tail", "1"], "ratio wall case / balanced"),
     "bench_transfer_time.py": (["--episodes", "1", "--seeds", "0", "--fill", "500"], "time ratio experience / ex novo"),
     "bench_naf_pendulum.py": (["--seeds", "0", "--steps", "300"], "env steps / s"),
     "bench_naf_peers.py": (["--only", "pendulum", "NAF", "TD3", "--pendulum-steps", "300", "--seeds", "0",
@@ -65,3 +66,27 @@ def test_benchmark_runs_at_a_tiny_budget(tree: Path, script: str):
     assert res.returncode == 0, f"{script} failed:\n{res.stdout[-2000:]}\n{res.stderr[-4000:]}"
     assert expect in res.stdout, res.stdout[-2000:]
     assert {p.name: p.read_bytes() for p in (ROOT / "benchmarks" / "results").iterdir()} == committed
+
+
+def _bench_module(name: str):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, ROOT / "benchmarks" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("n_cases,n_seeds,jobs", [(6, 5, 2), (2, 5, 2), (3, 3, 4), (7, 1, 3), (1, 2, 5)])
+def test_ch9_matrix_groupings_cover_every_run_once(n_cases: int, n_seeds: int, jobs: int):
+    """bench_ch9_matrix: ``case`` is one population per case over its seeds; ``balanced`` is at
+    most ``jobs`` populations whose sizes differ by at most one; both hold every run exactly once."""
+    groups = _bench_module("bench_ch9_matrix").groups
+    cases, seeds = [f"c{i}" for i in range(n_cases)], list(range(n_seeds))
+    runs = [(c, s) for c in cases for s in seeds]
+    by_case = groups(cases, seeds, "case", jobs)
+    assert by_case == [[(c, s) for s in seeds] for c in cases]
+    balanced = groups(cases, seeds, "balanced", jobs)
+    assert sorted(r for p in balanced for r in p) == sorted(runs)
+    assert len(balanced) == min(jobs, len(runs))
+    assert max(map(len, balanced)) - min(map(len, balanced)) <= 1
