@@ -13,8 +13,9 @@ time, in a temporary folder that is removed afterwards: nothing under ``data/`` 
 training or written. Prints, per grouping, the wall time of the matrix and of each population, the
 aggregate env-steps/s, and the ratio of the groupings' wall times in the same run; and, per case,
 the mean return and collision count of its members' last ``--tail`` training episodes beside the
-committed runs' (``data/ch9/train/<run>/episodes.json``), a check that the grouping trains alike in
-distribution. Writes ``benchmarks/results/ch9_matrix.json`` (timings: never hashed by DVC).
+committed runs' (``data/ch9/train/<run>/episodes.json``), then each seed's, a check that the
+grouping trains alike in distribution (the seeds spread widely: one avoids the obstacle, the next
+collides in every episode). Writes ``benchmarks/results/ch9_matrix.json`` (timings: never hashed by DVC).
 
     python benchmarks/bench_ch9_matrix.py [--grouping balanced case] [--episodes 550] [--jobs 2]
 """
@@ -157,20 +158,23 @@ def report(results: dict[str, dict], cases: list[str], seeds: list[int], episode
               + ", ".join(f"{p['seconds']:.0f}" for p in sorted(r["populations"], key=lambda p: p["members"])))
     if "case" in results and "balanced" in results:
         print(f"ratio wall case / balanced: {results['case']['wall_s'] / results['balanced']['wall_s']:.2f}")
-    print(f"last {tail} training episodes per case, mean over its seeds (return, collisions):")
-    check = {}
+    print(f"last {tail} training episodes per case, mean over its seeds (return, collisions), then per seed:")
+    check, per_seed = {}, {}
     for case in cases:
-        line = {}
+        line, seeds_of = {}, {}
         for g, r in results.items():
-            tails = [_tail(r["rows"][f"{case}_s{s}"], tail) for s in seeds]
-            line[g] = [mean(t[0] for t in tails), mean(t[1] for t in tails)]
+            seeds_of[g] = [list(_tail(r["rows"][f"{case}_s{s}"], tail)) for s in seeds]
         ref = [committed_tail(f"{case}_s{s}", episodes, tail) for s in seeds]
         if all(t is not None for t in ref):
-            line["committed"] = [mean(t[0] for t in ref), mean(t[1] for t in ref)]
-        check[case] = line
+            seeds_of["committed"] = [list(t) for t in ref]
+        for g, tails in seeds_of.items():
+            line[g] = [mean(t[0] for t in tails), mean(t[1] for t in tails)]
+        check[case], per_seed[case] = line, seeds_of
         print(f"  {case:<18} " + "  ".join(f"{g} {v[0]:10.0f} {v[1]:6.1f}" for g, v in line.items()))
+        for g, tails in seeds_of.items():  # the seeds' spread: one seed can avoid the obstacle and the next not
+            print(f"    {g:<10} per seed: " + ", ".join(f"{t[0]:.0f} / {t[1]:.1f}" for t in tails))
     doc = {"cpu": cpu_name(), "jobs": jobs, "episodes": episodes, "n_steps": n_steps, "cases": cases,
-           "seeds": seeds, "tail": tail, "tail_check": check,
+           "seeds": seeds, "tail": tail, "tail_check": check, "tail_per_seed": per_seed,
            "groupings": {g: {k: v for k, v in r.items() if k != "rows"} for g, r in results.items()}}
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(doc, indent=2, sort_keys=True) + "\n")
