@@ -68,11 +68,13 @@ def _train(args: tuple) -> dict:
     cfg = load_params(params).ch9
     cfg = cfg.model_copy(update={"episodes": episodes})
     specs = [run_spec(cfg, RunPaths(Path(work), c, s)) for c, s in members]
-    folder = Path(work) / "population" / "-".join(f"{c}_s{s}" for c, s in members[:1]) / str(len(members))
+    (case, seed), size = members[0], len(members)
+    folder = Path(work) / "population" / f"{case}_s{seed}+{size - 1}"
     t0 = time.perf_counter()
     if grouping == "case":
         rows = train_together(specs, folder / ".resume", progress=False)
-    else:
+    else:  # train_together's population with member streams on: it has no switch for them yet (adding
+        # one changes a file every training stage depends on, which belongs with the trainings' re-run)
         seeds = [s.seed for s in specs]
         rows = train_population(
             [s.member(timings=False) for s in specs],
