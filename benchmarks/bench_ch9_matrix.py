@@ -13,7 +13,8 @@ time, in a temporary folder that is removed afterwards: nothing under ``data/`` 
 training or written. Prints, per grouping, the wall time of the matrix and of each population, the
 aggregate env-steps/s, and the ratio of the groupings' wall times in the same run; and, per case,
 the mean return and collision count of its members' last ``--tail`` training episodes beside the
-committed runs' (``data/ch9/train/<run>/episodes.json``), then each seed's, a check that the
+committed runs' (``data/ch9/train/<run>/episodes.json``, trained under the repository's
+``params.yaml``: with another ``--params`` that column compares unlike trainings), then each seed's, a check that the
 grouping trains alike in distribution (the seeds spread widely: one avoids the obstacle, the next
 collides in every episode). Writes ``benchmarks/results/ch9_matrix.json`` (timings: never hashed by DVC).
 
@@ -180,6 +181,7 @@ def report(results: dict[str, dict], cases: list[str], seeds: list[int], episode
            "groupings": {g: {k: v for k, v in r.items() if k != "rows"} for g, r in results.items()}}
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(doc, indent=2, sort_keys=True) + "\n")
+
 
 if __name__ == "__main__":
     main()
