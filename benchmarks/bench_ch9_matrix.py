@@ -91,9 +91,10 @@ def _tail(rows: list[dict], tail: int) -> tuple[float, float]:
     return mean(r["reward"] for r in last), mean(r["collisions"] for r in last)
 
 
-def run_grouping(params: str, cases: list[str], grouping: str, episodes: int, jobs: int, work: Path) -> dict:
+def run_grouping(params: str, cases: list[str], seeds: list[int], grouping: str, episodes: int, jobs: int,
+                 work: Path) -> dict:
     cfg = load_params(params).ch9
-    pops = groups(cases, list(cfg.seeds), grouping, jobs)
+    pops = groups(cases, seeds, grouping, jobs)
     pops.sort(key=len, reverse=True)  # longest first
     tasks = [(params, episodes, grouping, members, str(work / grouping)) for members in pops]
     t0 = time.perf_counter()
@@ -125,6 +126,8 @@ def main(argv=None) -> None:
     ap.add_argument("--episodes", type=int, default=None, help="per run (default: ch9.episodes)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--cases", nargs="+", default=None, help="some of ch9.cases (default: all)")
+    ap.add_argument("--seeds", nargs="+", type=int, default=None,
+                    help="training seeds per case (default: ch9.seeds; others have no committed column)")
     ap.add_argument("--tail", type=int, default=50, help="training episodes per run in the distribution check")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "ch9_matrix.json"))
     args = ap.parse_args(argv)
@@ -134,6 +137,9 @@ def main(argv=None) -> None:
     unknown = sorted(set(cases) - set(cfg.cases))
     if unknown:
         ap.error(f"--cases {unknown}: ch9.cases has {sorted(cfg.cases)}")
+    seeds = list(cfg.seeds) if args.seeds is None else args.seeds
+    if len(set(seeds)) != len(seeds):
+        ap.error(f"--seeds {seeds}: each seed once")
     episodes = cfg.episodes if args.episodes is None else args.episodes
     if episodes < 1 or args.jobs < 1:
         ap.error("--episodes and --jobs must be >= 1")
@@ -142,8 +148,8 @@ def main(argv=None) -> None:
     results: dict[str, dict] = {}
     try:
         for g in args.grouping:  # the file is written after each grouping: a long run keeps what it measured
-            results[g] = run_grouping(args.params, cases, g, episodes, args.jobs, work)
-            report(results, cases, list(cfg.seeds), episodes, cfg.env.n_steps, tail, args.jobs, Path(args.out))
+            results[g] = run_grouping(args.params, cases, seeds, g, episodes, args.jobs, work)
+            report(results, cases, seeds, episodes, cfg.env.n_steps, tail, args.jobs, Path(args.out))
     finally:
         shutil.rmtree(work, ignore_errors=True)
 

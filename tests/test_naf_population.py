@@ -3,6 +3,8 @@ update; member k exports as an ordinary single-agent NAF."""
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 import pytest
 import torch as th
@@ -164,9 +166,12 @@ def test_population_needs_one_env_per_member():
         NAF("MlpPolicy", make_vec_env("Pendulum-v1", n_envs=2, seed=0), n_members=3, policy_kwargs=TINY)
 
 
-def test_members_learn_the_lqr_gain_as_single_agents_do():
+@pytest.mark.parametrize("member_streams", [False, True])
+def test_members_learn_the_lqr_gain_as_single_agents_do(member_streams):
     """Equal in distribution (not bit-equal: the batched matmul sums in another order): over four
-    seeds, the members' gain errors on the scalar LQR of test_naf match four single agents'."""
+    seeds, the members' gain errors on the scalar LQR of test_naf match four single agents', with
+    the global generators shared by the members or (``member_streams``) each member's own
+    streams of :mod:`selfconf.rl.streams` and its own noise."""
     from stable_baselines3.common.vec_env import DummyVecEnv
 
     from selfconf.rl import DecayingOUNoise
@@ -191,8 +196,12 @@ def test_members_learn_the_lqr_gain_as_single_agents_do():
         singles.append(err(m.learn(2500).predict(x, deterministic=True)[0]))
     env = DummyVecEnv([Lqr] * 4)
     env.seed(0)
-    pop = NAF("MlpPolicy", env, seed=0, n_members=4,
-              action_noise=DecayingOUNoise(np.zeros(1), sigma=0.3, decay=0.0, seed=0), **kw).learn(4 * 2500)
+    if member_streams:
+        streams = dict(member_seeds=list(range(4)), action_noise=DecayingOUNoise.stack(
+            [DecayingOUNoise(np.zeros(1), sigma=0.3, decay=0.0, seed=seed) for seed in range(4)]))
+    else:
+        streams = dict(action_noise=DecayingOUNoise(np.zeros(1), sigma=0.3, decay=0.0, seed=0))
+    pop = NAF("MlpPolicy", env, seed=0, n_members=4, **streams, **kw).learn(4 * 2500)
     members = [err(pop.export_member(k).predict(x, deterministic=True)[0]) for k in range(4)]
     assert max(singles) < 0.15 and max(members) < 0.15, (singles, members)
     assert abs(np.mean(members) - np.mean(singles)) < 0.05, (singles, members)
@@ -224,6 +233,34 @@ def _own_streams(seeds, nominal_seed):
     return NAF("MlpPolicy", DummyVecEnv([env(s) for s in seeds]), seed=nominal_seed, n_members=len(seeds),
                member_seeds=list(seeds), action_noise=noise, policy_kwargs=TINY, buffer_size=2000,
                learning_starts=40, batch_size=16)
+
+
+def test_member_streams_update_as_the_shared_generators_path_does():
+    """With ``member_seeds`` Adam and the target lerp run on each member's slices (so that a
+    member's bytes do not depend on its companions): from the same weights, replay buffer and
+    minibatches, a few updates (Adam's step count and bias correction, clip, lerp, normaliser)
+    give the whole-tensor path's weights, moments and targets to float rounding."""
+    own = _own_streams([7, 8, 9], nominal_seed=0)
+    shared = _population(k=3, seed=0)
+    own.learn(3 * 60)  # past learning_starts (40): the buffer holds 60 steps, Adam has state
+    shared.learn(3 * 41)
+    shared.policy.load_state_dict(own.policy.state_dict())
+    shared.policy.optimizer.load_state_dict(copy.deepcopy(own.policy.optimizer.state_dict()))  # else shares own's moments
+    shared.replay_buffer = own.replay_buffer
+    batches = [own.sample_members(16) for _ in range(4)]
+    for model in (own, shared):
+        queue = list(batches)
+        model.sample_members = lambda batch_size, queue=queue: queue.pop(0)
+        model.train(gradient_steps=4, batch_size=16)
+    for a, b in ((own.q_net, shared.q_net), (own.q_net_target, shared.q_net_target)):
+        for (name, x), y in zip(a.state_dict().items(), b.state_dict().values()):
+            th.testing.assert_close(x, y, rtol=1e-5, atol=1e-6, msg=name)
+    moments = [(own.policy.optimizer.state[p], shared.policy.optimizer.state[q])
+               for p, q in zip(own.q_net.parameters(), shared.q_net.parameters())]
+    for sa, sb in moments:
+        assert float(sa["step"]) == float(sb["step"])
+        th.testing.assert_close(sa["exp_avg"], sb["exp_avg"], rtol=1e-5, atol=1e-7)
+        th.testing.assert_close(sa["exp_avg_sq"], sb["exp_avg_sq"], rtol=1e-5, atol=1e-9)
 
 
 def test_member_seeds_make_a_member_independent_of_its_companions():
