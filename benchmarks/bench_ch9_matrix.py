@@ -129,6 +129,8 @@ def main(argv=None) -> None:
     ap.add_argument("--seeds", nargs="+", type=int, default=None,
                     help="training seeds per case (default: ch9.seeds; others have no committed column)")
     ap.add_argument("--tail", type=int, default=50, help="training episodes per run in the distribution check")
+    ap.add_argument("--rows", action="store_true",
+                    help="also write each run's per-episode return and collisions (its training curve)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "ch9_matrix.json"))
     args = ap.parse_args(argv)
 
@@ -149,14 +151,15 @@ def main(argv=None) -> None:
     try:
         for g in args.grouping:  # the file is written after each grouping: a long run keeps what it measured
             results[g] = run_grouping(args.params, cases, seeds, g, episodes, args.jobs, work)
-            report(results, cases, seeds, episodes, cfg.env.n_steps, tail, args.jobs, Path(args.out))
+            report(results, cases, seeds, episodes, cfg.env.n_steps, tail, args.jobs, Path(args.out), args.rows)
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
 
 def report(results: dict[str, dict], cases: list[str], seeds: list[int], episodes: int, n_steps: int, tail: int,
-           jobs: int, out: Path) -> None:
-    """Print the groupings measured so far and write them to ``out``."""
+           jobs: int, out: Path, rows: bool = False) -> None:
+    """Print the groupings measured so far and write them to ``out`` (with ``rows`` also each run's
+    per-episode return and collisions, per grouping)."""
     print(f"Chapter 9 matrix: {len(cases)} cases x {len(seeds)} seeds x {episodes} episodes of "
           f"{n_steps} steps, {jobs} jobs ({cpu_name()})")
     for g, r in results.items():
@@ -185,6 +188,9 @@ def report(results: dict[str, dict], cases: list[str], seeds: list[int], episode
     doc = {"cpu": cpu_name(), "jobs": jobs, "episodes": episodes, "n_steps": n_steps, "cases": cases,
            "seeds": seeds, "tail": tail, "tail_check": check, "tail_per_seed": per_seed,
            "groupings": {g: {k: v for k, v in r.items() if k != "rows"} for g, r in results.items()}}
+    if rows:
+        doc["curves"] = {g: {name: {"reward": [e["reward"] for e in runs], "collisions": [e["collisions"] for e in runs]}
+                             for name, runs in r["rows"].items()} for g, r in results.items()}
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(doc, indent=2, sort_keys=True) + "\n")
 

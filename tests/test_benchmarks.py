@@ -90,3 +90,37 @@ def test_ch9_matrix_groupings_cover_every_run_once(n_cases: int, n_seeds: int, j
     assert sorted(r for p in balanced for r in p) == sorted(runs)
     assert len(balanced) == min(jobs, len(runs))
     assert max(map(len, balanced)) - min(map(len, balanced)) <= 1
+
+
+def _tails_doc(seeds, tail=50, **per_label):
+    return {"seeds": seeds, "tail": tail, "tail_per_seed": {"case4": per_label}}
+
+
+def test_compare_ch9_tails_pools_seeds_and_ranks_the_groupings():
+    """compare_ch9_tails: ``case`` and committed runs pool as the shared-generator group, a seed
+    measured twice counted once (the committed run kept), ``balanced`` as member streams; the rank
+    test separates two groups whose every seed differs and not two drawn from one set."""
+    mod = _bench_module("compare_ch9_tails")
+    docs = [_tails_doc([0, 1, 2], balanced=[[-20.0, 2], [-21.0, 4], [-22.0, 3]],
+                       committed=[[-10.0, 1], [-11.0, 2], [-12.0, 3]]),
+            _tails_doc([2, 3, 4], case=[[-99.0, 0], [-13.0, 4], [-14.0, 5]]),
+            _tails_doc([3, 4, 5], balanced=[[-23.0, 1], [-24.0, 5], [-25.0, 3]])]
+    groups = mod.pool(docs, "case4")
+    assert groups["shared"] == {0: (-10.0, 1), 1: (-11.0, 2), 2: (-12.0, 3), 3: (-13.0, 4), 4: (-14.0, 5)}
+    assert sorted(groups["member streams"]) == [0, 1, 2, 3, 4, 5]
+    result = mod.compare(groups)
+    assert result["groups"]["shared"]["worst"] == [-14.0, 5]
+    assert result["mann_whitney_p"]["return"] < 0.01  # every member-streams seed is worse
+    assert result["mann_whitney_p"]["collisions"] > 0.05  # 1..5 against 1..5: one distribution
+    with pytest.raises(ValueError, match="tails differ"):
+        mod.pool([docs[0], _tails_doc([7], tail=20, case=[[-1.0, 0]])], "case4")
+
+
+def test_compare_ch9_tails_reads_the_committed_case4_results(capsys):
+    """The per-seed Case 4 comparison the README cites, recomputed from the committed files."""
+    files = sorted((ROOT / "benchmarks" / "results").glob("ch9_case4_*.json"))
+    assert files, "benchmarks/results/ch9_case4_*.json: the per-seed Case 4 runs are committed"
+    mod = _bench_module("compare_ch9_tails")
+    mod.main([str(f) for f in files])
+    out = capsys.readouterr().out
+    assert "member streams  n = " in out and "Mann-Whitney U, two-sided" in out
