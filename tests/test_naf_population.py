@@ -207,7 +207,7 @@ def test_members_learn_the_lqr_gain_as_single_agents_do(member_streams):
     assert abs(np.mean(members) - np.mean(singles)) < 0.05, (singles, members)
 
 
-def _own_streams(seeds, nominal_seed):
+def _own_streams(seeds, nominal_seed, **kw):
     """A population whose member k is built from ``seeds[k]`` alone: its environment, its noise and
     (``member_seeds``) its initial weights, minibatches and warm-up actions; ``nominal_seed`` is
     NAF's own ``seed`` (the global generators), which then must not matter."""
@@ -232,7 +232,7 @@ def _own_streams(seeds, nominal_seed):
                                                                   seed=seed_sequence(s, "noise")) for s in seeds])
     return NAF("MlpPolicy", DummyVecEnv([env(s) for s in seeds]), seed=nominal_seed, n_members=len(seeds),
                member_seeds=list(seeds), action_noise=noise, policy_kwargs=TINY, buffer_size=2000,
-               learning_starts=40, batch_size=16)
+               learning_starts=40, batch_size=16, **kw)
 
 
 def test_member_streams_update_as_the_shared_generators_path_does():
@@ -279,6 +279,21 @@ def test_member_seeds_make_a_member_independent_of_its_companions():
     shared = _population(k=2, seed=7).learn(2 * 120), _population(k=3, seed=7).learn(3 * 120)
     w0 = [m.q_net.trunk[0].weight[1] for m in shared]
     assert not th.equal(w0[0], w0[1])  # member 1 of 2 and of 3 differ from the first draw on
+
+
+@pytest.mark.parametrize("order", [[9, 10, 11, 7, 8], [11, 7, 9, 8, 10]])
+def test_member_seeds_clip_each_member_as_wherever_it_stands(order):
+    """The gradient-norm clip (here active at every update) sums a member's squared gradients
+    tensor by tensor in a fixed order: a reduction over the stacked (tensors, K) sums rounded by a
+    member's position for some K (5 here), so a member's bytes depended on it once its
+    gradients were clipped (Chapter 9's Case 4 seed 4 as member 4 of 5 and as member 0 of 5
+    ended 550 episodes at -40,766 and -77,176)."""
+    a = _own_streams([7, 8, 9, 10, 11], nominal_seed=0, max_grad_norm=1e-3).learn(5 * 120)
+    b = _own_streams(order, nominal_seed=0, max_grad_norm=1e-3).learn(5 * 120)
+    for ka, seed in enumerate([7, 8, 9, 10, 11]):
+        kb = order.index(seed)
+        sa, sb = a.q_net.member_state(ka), b.q_net.member_state(kb)
+        assert all(th.equal(sa[n], sb[n]) for n in sa), (seed, ka, kb)
 
 
 def test_member_streams_are_saved_and_exported_without_them(tmp_path):

@@ -466,10 +466,19 @@ class NAF(OffPolicyAlgorithm):
 
     def _clip_member_grads(self) -> th.Tensor:
         """Each member's gradient-norm clip at ``max_grad_norm`` (torch's clip_grad_norm_ per member);
-        returns the K pre-clip norms."""
+        returns the K pre-clip norms. With ``member_seeds`` a member's squared norm is summed tensor
+        after tensor, so its clip does not depend on where it stands in the population."""
         grads = [p.grad for p in self._params if p.grad is not None]
         k = self.n_members
-        norms = th.stack([g.reshape(k, -1).square().sum(1) for g in grads]).sum(0).sqrt()
+        squares = [g.reshape(k, -1).square().sum(1) for g in grads]
+        if self.member_seeds is not None:  # tensor after tensor: a sum over the stacked (tensors, K)
+            # rounds by where a member stands for some K (5: torch 2.13's CPU reduction kernels)
+            total = squares[0]
+            for s in squares[1:]:
+                total = total + s
+            norms = total.sqrt()
+        else:
+            norms = th.stack(squares).sum(0).sqrt()
         coef = (self.max_grad_norm / (norms + 1e-6)).clamp(max=1.0)
         for g in grads:
             g.mul_(coef.reshape(k, *([1] * (g.dim() - 1))))
