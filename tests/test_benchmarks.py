@@ -124,3 +124,5 @@ def test_compare_ch9_tails_reads_the_committed_case4_results(capsys):
     mod.main([str(f) for f in files])
     out = capsys.readouterr().out
     assert "member streams  n = " in out and "Mann-Whitney U, two-sided" in out
+    quoted = out.split("Mann-Whitney U, two-sided: return ")[1].split(",")[0]  # "p = 0.0xx"
+    assert f"Returns {quoted}," in (ROOT / "README.md").read_text(), f"README does not quote {quoted}"
