@@ -11,8 +11,11 @@ the group's mean, median and worst seed, and a two-sided Mann-Whitney U test of 
 returns and of their collisions (scipy; exact for these sizes): a small p says the groupings
 train that case differently, a large one only that these seeds cannot tell them apart. A seed
 measured twice in one group (committed and re-run) is counted once, the committed run kept.
+``--since shared:15 streams:23`` keeps only each group's seeds from that one on: a test on seeds
+trained after a question arose, which the earlier seeds that raised it cannot bias.
 
-    python benchmarks/compare_ch9_tails.py RESULT.json [RESULT.json ...] [--case case4] [--out FILE]
+    python benchmarks/compare_ch9_tails.py RESULT.json [RESULT.json ...] [--case case4]
+        [--since GROUP:SEED ...] [--out FILE]
 """
 
 from __future__ import annotations
@@ -26,6 +29,8 @@ from scipy.stats import mannwhitneyu
 
 #: Which group each grouping label of a results file belongs to.
 GROUP = {"case": "shared", "committed": "shared", "balanced": "member streams"}
+#: The groups' short names on the command line (``--since``).
+SHORT = {"shared": "shared", "streams": "member streams"}
 
 
 def pool(docs: list[dict], case: str) -> dict[str, dict[int, tuple[float, float]]]:
@@ -39,6 +44,22 @@ def pool(docs: list[dict], case: str) -> dict[str, dict[int, tuple[float, float]
             group = out[GROUP[label]]
             for seed, (ret, coll) in zip(d["seeds"], per_seed):
                 group.setdefault(int(seed), (float(ret), float(coll)))
+    return out
+
+
+def since(groups: dict[str, dict[int, tuple[float, float]]], first: dict[str, int]) -> dict[str, dict[int, tuple[float, float]]]:
+    """Each group's seeds from ``first[group]`` on (a group not named keeps all)."""
+    return {g: {s: v for s, v in seeds.items() if s >= first.get(g, s)} for g, seeds in groups.items()}
+
+
+def parse_since(items: list[str]) -> dict[str, int]:
+    """``["shared:15", "streams:23"]`` -> {"shared": 15, "member streams": 23}; a clear error otherwise."""
+    out = {}
+    for item in items:
+        name, _, seed = item.partition(":")
+        if name not in SHORT or not seed.lstrip("-").isdigit():
+            raise ValueError(f"--since {item!r}: expected GROUP:SEED with GROUP one of {sorted(SHORT)} (e.g. shared:15)")
+        out[SHORT[name]] = int(seed)
     return out
 
 
@@ -63,14 +84,21 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", nargs="+", help="bench_ch9_matrix.py result files")
     ap.add_argument("--case", default="case4")
+    ap.add_argument("--since", nargs="+", default=[], metavar="GROUP:SEED",
+                    help="keep a group's seeds from SEED on (groups: shared, streams)")
     ap.add_argument("--out", default=None, help="also write the comparison here (JSON)")
     args = ap.parse_args(argv)
+    try:
+        first = parse_since(args.since)
+    except ValueError as e:
+        ap.error(str(e))
     docs = [json.loads(Path(p).read_text()) for p in args.results]
     if not any(args.case in d["tail_per_seed"] for d in docs):
         ap.error(f"no file has per-seed tails of {args.case!r} (files before bench_ch9_matrix kept them lack them)")
-    result = compare(pool(docs, args.case))
+    result = compare(since(pool(docs, args.case), first))
     tail = next(d["tail"] for d in docs if args.case in d["tail_per_seed"])
-    print(f"{args.case}: last {tail} training episodes per seed, mean return / collisions per episode")
+    print(f"{args.case}: last {tail} training episodes per seed, mean return / collisions per episode"
+          + "".join(f"; {g} seeds from {n} on" for g, n in first.items()))
     for g, s in result["groups"].items():
         print(f"  {g:<15} n = {s['n']:2d}: " + ", ".join(f"s{k} {v[0]:.0f} / {v[1]:.1f}" for k, v in s["per_seed"].items()))
         if s["n"]:
@@ -80,7 +108,7 @@ def main(argv=None) -> None:
         p = result["mann_whitney_p"]
         print(f"  Mann-Whitney U, two-sided: return p = {p['return']:.3f}, collisions p = {p['collisions']:.3f}")
     if args.out:
-        Path(args.out).write_text(json.dumps({"case": args.case, "tail": tail, "files": args.results, **result},
+        Path(args.out).write_text(json.dumps({"case": args.case, "tail": tail, "files": args.results, "since": first, **result},
                                              indent=2, sort_keys=True) + "\n")
 
 

@@ -116,6 +116,23 @@ def test_compare_ch9_tails_pools_seeds_and_ranks_the_groupings():
         mod.pool([docs[0], _tails_doc([7], tail=20, case=[[-1.0, 0]])], "case4")
 
 
+def test_compare_ch9_tails_since_keeps_each_groups_later_seeds(capsys):
+    """``--since shared:2 streams:4``: each group's seeds from its own first seed on; a group not
+    named keeps all; a malformed or unknown group is an error naming the expected form."""
+    mod = _bench_module("compare_ch9_tails")
+    groups = {"shared": {0: (-1.0, 0), 2: (-2.0, 1), 3: (-3.0, 2)}, "member streams": {1: (-4.0, 0), 4: (-5.0, 1)}}
+    first = mod.parse_since(["shared:2", "streams:4"])
+    assert first == {"shared": 2, "member streams": 4}
+    assert mod.since(groups, first) == {"shared": {2: (-2.0, 1), 3: (-3.0, 2)}, "member streams": {4: (-5.0, 1)}}
+    assert mod.since(groups, {"shared": 3})["member streams"] == groups["member streams"]
+    for bad in (["shared=2"], ["both:3"], ["streams:x"]):
+        with pytest.raises(ValueError, match="GROUP:SEED"):
+            mod.parse_since(bad)
+    with pytest.raises(SystemExit):
+        mod.main(["unused.json", "--since", "streams"])
+    assert "expected GROUP:SEED" in capsys.readouterr().err
+
+
 def test_compare_ch9_tails_reads_the_committed_case4_results(capsys):
     """The per-seed Case 4 comparison the README cites, recomputed from the committed files."""
     files = sorted((ROOT / "benchmarks" / "results").glob("ch9_case4_*.json"))
