@@ -143,3 +143,7 @@ def test_compare_ch9_tails_reads_the_committed_case4_results(capsys):
     assert "member streams  n = " in out and "Mann-Whitney U, two-sided" in out
     quoted = out.split("Mann-Whitney U, two-sided: return ")[1].split(",")[0]  # "p = 0.0xx"
     assert f"Returns {quoted}," in (ROOT / "README.md").read_text(), f"README does not quote {quoted}"
+    # the seeds trained after the question arose (shared from 15, member streams from 23 on)
+    mod.main([str(f) for f in files] + ["--since", "shared:15", "streams:23"])
+    fresh = float(capsys.readouterr().out.split("two-sided: return p = ")[1].split(",")[0])
+    assert f"returns p = {fresh:.2f}," in (ROOT / "README.md").read_text(), f"README does not quote p = {fresh:.2f}"
