@@ -741,8 +741,12 @@ stages:
       - ${figures_dir}/fig_9_10.png:
           cache: false
 
+  # A mode's seeds train as one population (pipeline/ch10_transfer.py), member k from source run
+  # <source>_s<k's seed>: each stage reads every seed's source, so it depends on the whole of
+  # data/ch9/train (its order after every source; its own source's models as well), and ch10.seeds
+  # is a parameter of every run.
   ch10_transfer:
-    meta: {training: true}
+    meta: {training: true, population: true}   # a mode's seeds train as one population
     matrix:
       mode: ${ch10.table_10_1.modes}
       seed: ${ch10.seeds}
@@ -750,8 +754,10 @@ stages:
     deps:
       - pipeline/ch10_transfer.py
       - pipeline/_run_args.py
-      - ${data_dir}/ch9/train/${ch10.table_10_1.source}_s${item.seed}
+      - ${data_dir}/ch9/train
       - ${data_dir}/ch9/models/${ch10.table_10_1.source}_s${item.seed}
+      - selfconf/chapters/ch10/population.py
+      - selfconf/rl/population.py
       - selfconf/chapters/ch10/transfer.py
       - selfconf/rl/naf.py
       - selfconf/rl/policies.py
@@ -790,6 +796,7 @@ stages:
       - ch10.learning_starts_after_transfer
       - ch10.experience_buffer_size
       - ch10.table_10_1
+      - ch10.seeds                 # the population
     outs:
       - ${data_dir}/ch10/train/${ch10.table_10_1.target}_from_${ch10.table_10_1.source}_${item.mode}_s${item.seed}:
           cache: false

@@ -288,7 +288,7 @@ def test_population_members_run_seed_major():
     assert repro._population_order(ch9) == ["ch9_train@case1-0", "ch9_train@case2_random_init-0", "ch9_train@case1-1"]
     stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
     marked = {name for name, st in stages.items() if (st.get("meta") or {}).get("population")}
-    assert marked == {"ch6_train", "ch9_train", "ch10_ex_novo", "ch12_train"}
+    assert marked == {"ch6_train", "ch9_train", "ch10_transfer", "ch10_ex_novo", "ch12_train"}
     assert all(list(stages[name]["matrix"])[-1] == "seed" for name in marked)
 
 

@@ -224,3 +224,27 @@ def test_transfer_stages_train_a_population_keyed_by_their_sources(tmp_path):
     assert (r1.train / WEIGHTS).read_bytes() != before[r1]
     train_run(p, "case6", "case2", "both", 0, progress=False)
     assert (r0.train / WEIGHTS).read_bytes() == before[r0]
+
+
+def test_each_table_10_1_stage_runs_after_every_source_its_population_reads():
+    """A stage of ``ch10_transfer`` trains its mode's whole population (every seed of ``ch10.seeds``,
+    member k from Chapter 9's ``<source>_s<k>``), so in DVC's graph each of its members comes after
+    the Chapter 9 training of every one of those sources, not only its own; and a change of
+    ``ch10.seeds`` (the population) reruns it."""
+    import networkx as nx
+    import yaml
+    from dvc.repo import Repo
+
+    from conftest import ROOT
+
+    params = yaml.safe_load((ROOT / "params.yaml").read_text())
+    t, seeds = params["ch10"]["table_10_1"], params["ch10"]["seeds"]
+    with Repo(str(ROOT)) as repo:
+        graph = repo.index.graph
+        by_name = {s.addressing: s for s in graph.nodes}
+        for mode in t["modes"]:
+            for seed in seeds:
+                stage = by_name[f"ch10_transfer@{mode}-{seed}"]
+                upstream = {s.addressing for s in nx.descendants(graph, stage)}  # DVC's edges point to deps
+                assert {f"ch9_train@{t['source']}-{s}" for s in seeds} <= upstream, (mode, seed)
+                assert any("ch10.seeds" in p.params for p in stage.params), (mode, seed)

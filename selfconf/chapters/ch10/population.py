@@ -12,8 +12,8 @@ Member k's start (:func:`selfconf.chapters.ch10.transfer.transfer_start`) fills 
 replay-buffer column; its results depend on its own source only (the members never mix), so each
 stage may depend on its own source, and the population key holds every member's source md5s
 (``RunSpec.inputs``): a population made from another source is trained again. The pipeline trains
-the ex-novo runs this way; its transfer stages still train one by one (docs/architecture.md says
-what their switch takes)."""
+Table 10.1's transfers and the ex-novo runs this way; its scalability transfers (Table 10.2's model
+and experience runs) still train one by one (docs/architecture.md says what their switch takes)."""
 
 from __future__ import annotations
 
