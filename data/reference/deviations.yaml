@@ -210,7 +210,7 @@
 - id: D10.1
   topic: Transfer learning setup (Sec 10.1)
   thesis: "Model transfer loads the learned Q parameters (Algorithm 2, line 1); experience transfer initialises the replay buffer with the previous training's quadruplets (line 3); one training per variant."
-  choice: "Model: online and target networks and the input normaliser from the source's weights.npz. Experience: the source's whole buffer (198,000 transitions) copied, oldest first, into a buffer of 400,000 so nothing is overwritten. Source run <case>_s<seed> feeds target seed <seed>; ex novo for Table 10.1 is Chapter 9's Case 4 training of the same seed. Three seeds; Eqs (10.1)-(10.2) of the seed means, plus the per-seed paired values with a bootstrap interval."
+  choice: "Model: online and target networks and the input normaliser from the source's weights.npz. Experience: the source's whole buffer (198,000 transitions) copied, oldest first, into a buffer of 400,000 so nothing is overwritten. Source run <case>_s<seed> feeds target seed <seed>; ex novo for Table 10.1 is Chapter 9's Case 4 training of the same seed. Three seeds; each mode's three seeds train as one population (NAF(n_members=3), member k from source run <case>_s<k>: independent agents in lockstep, equal in distribution to single trainings, not bit-equal to them); Eqs (10.1)-(10.2) of the seed means, plus the per-seed paired values with a bootstrap interval."
   params: [ch10.table_10_1, ch10.experience_buffer_size, ch10.seeds]
 - id: D10.2
   topic: Warm-up after a transfer
