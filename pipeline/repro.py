@@ -303,16 +303,20 @@ def waves(steps: list[Step]) -> list[list[Step]]:
 def wave_order(members: list[tuple[Step, str]]) -> list[tuple[Step, str]]:
     """A wave's members in the order they start: round by round over its steps, round k holding
     each population step's members of its k-th seed (``<stage>@<config>-<seed>``) and round 0
-    every member of a step that trains no populations. So the jobs start every population of the
-    wave before a member that only waits for its population and copies its run out."""
+    every member of a step that trains no populations, after the populations: a population's
+    first member trains all its seeds, longer than one training of the same budget, so the
+    longest runs start first and the single trainings fill the jobs the populations leave free
+    (Chapter 10: the 3 transfer populations of 3 start before Case 5's 4 single transfers, instead
+    of after them with the last population alone at the end). So the jobs start every population
+    of the wave before a member that only waits for its population and copies its run out."""
     steps = {step.name: step for step, _ in members}  # each step once, in the wave's order
     order = {name: i for i, name in enumerate(steps)}
     rounds = {name: {seed: k for k, seed in enumerate(sorted({_seed(m) for m in step.members}))}
               for name, step in steps.items() if step.population}
 
-    def rank(item: tuple[int, tuple[Step, str]]) -> tuple[int, int, int]:
+    def rank(item: tuple[int, tuple[Step, str]]) -> tuple[int, bool, int, int]:
         pos, (step, a) = item
-        return (rounds[step.name][_seed(a)] if step.population else 0), order[step.name], pos
+        return (rounds[step.name][_seed(a)] if step.population else 0), not step.population, order[step.name], pos
 
     return [m for _, m in sorted(enumerate(members), key=rank)]
 

@@ -319,6 +319,11 @@ def test_independent_matrix_stages_share_the_jobs(tmp_path, monkeypatch):
     assert [a for _, a in repro.wave_order([(t, a) for a in t.members])] == t.members  # one step: as planned
     seeds_only = step("p", repro._population_order(["p@0", "p@1"]), population=True)  # a matrix of seeds alone (ch12_train)
     assert [a for _, a in repro.wave_order([(seeds_only, a) for a in seeds_only.members] + [(s, "s@c5-0")])] == ["p@0", "s@c5-0", "p@1"]
+    # single trainings planned first in the wave (ch10_scalability before ch10_transfer) start after
+    # the populations' first members, the longest runs, and before the followers that only copy
+    single = step("single", ["single@c5-0", "single@c5-1"])
+    assert [a for _, a in repro.wave_order([(x, a) for x in (single, t) for a in x.members])] == [
+        "t@both-0", "t@exp-0", "t@model-0", "single@c5-0", "single@c5-1", "t@both-1", "t@exp-1", "t@model-1"]
 
     class Clock:
         """Runs take 0.3 s (t@model-0 1.2 s); records when each starts and ends."""
